@@ -1,0 +1,20 @@
+"""The one place that sets the numba options of every kernel.
+
+Set the environment variable ``NUMBA_DISABLE_JIT=1`` to run all kernels as plain Python
+(debugging, coverage); nothing else in the package needs to change.
+"""
+from numba import njit
+
+#: Options shared by every kernel: cached to disk so that a second process does not
+#: recompile; no fastmath so that results are reproducible across CPUs; and no numba
+#: runtime (``_nrt=False``). Kernels work on arrays the caller owns, so they need no
+#: reference counting -- which otherwise costs ~150 ns on every call of a per-cell helper
+#: that takes a dozen arrays (measured: 160 us vs 6 us for one residual pass on 64x16).
+#: A kernel that tried to allocate would fail to compile: the rule "no allocation in the
+#: per-step path" is enforced by the compiler.
+JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, _nrt=False)
+
+
+def jit(fn):
+    """Compile ``fn`` with the package's numba options."""
+    return njit(**JIT_OPTIONS)(fn)

@@ -1,0 +1,111 @@
+"""Journal film gap h(theta, z, t), its rate, and the finite-volume face coefficients.
+
+Bore (outer surface) profile of n_lobes lobes, lobe k spanning
+[theta_s + k s, theta_s + (k + 1) s), s = 2 pi / n_lobes, with its centre offset by
+e_p = m c_l towards the angle theta_pk = theta_s + (k + alpha) s (preload m, offset alpha):
+
+    c(theta) = c_l - e_p cos(theta - theta_pk)         (plain bore: e_p = 0, c = c_l)
+
+The profile turns with the bore at angle phi_b(t). The journal (inner surface) centre
+sits at (ex, ey) at the centre plane z = 0 and its axis is turned by the small angles
+(phi_x, phi_y) about the bore's x and y axes, so that at axial position z
+
+    ex(z) = ex + z phi_y,      ey(z) = ey - z phi_x
+    h = c(theta - phi_b) - ex(z) cos(theta) - ey(z) sin(theta)
+    dh/dt = -omega_b c'(theta - phi_b) - (vx + z wy) cos(theta) - (vy - z wx) sin(theta)
+
+theta is measured from the x axis towards y, z along the bearing axis from the centre plane.
+All lengths in m, angles in rad, rates in m/s and rad/s.
+
+Kinematics vector ``kin`` (SI):
+    0 ex, 1 ey, 2 phi_x, 3 phi_y, 4 vx, 5 vy, 6 wx, 7 wy,
+    8 omega_journal, 9 omega_bore, 10 phi_bore
+Geometry vector ``geo``:
+    0 R, 1 L, 2 c_l, 3 e_p, 4 n_lobes, 5 theta_s, 6 alpha, 7 h_floor
+"""
+import math
+
+from .._jit import jit
+
+TWO_PI = 2.0 * math.pi
+
+
+@jit
+def bore_clearance(theta, c_l, e_p, n_lobes, theta_s, alpha):
+    """Bore clearance c(theta) (m) and dc/dtheta (m/rad) of the lobed profile."""
+    if e_p == 0.0:
+        return c_l, 0.0
+    s = TWO_PI / n_lobes
+    t = (theta - theta_s) % TWO_PI
+    k = math.floor(t / s)
+    tp = theta_s + (k + alpha) * s
+    return c_l - e_p * math.cos(theta - tp), e_p * math.sin(theta - tp)
+
+
+@jit
+def gap(theta, z, kin, geo):
+    """Film thickness h (m) and its rate dh/dt (m/s) at (theta, z), without the floor."""
+    c, dc = bore_clearance(theta - kin[10], geo[2], geo[3], int(geo[4]), geo[5], geo[6])
+    ct = math.cos(theta)
+    st = math.sin(theta)
+    exz = kin[0] + z * kin[3]
+    eyz = kin[1] - z * kin[2]
+    h = c - exz * ct - eyz * st
+    hd = -kin[9] * dc - (kin[4] + z * kin[7]) * ct - (kin[5] - z * kin[6]) * st
+    return h, hd
+
+
+@jit
+def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
+    """Fill the face coefficients of reynolds.py for a journal film.
+
+    eta (n1, n2) cell viscosity (Pa s), rho density (kg/m^3). Returns the smallest
+    geometric gap (m), which is negative where the surfaces overlap; the film itself is
+    limited to h >= h_floor = geo[7].
+    """
+    n1, n2 = h.shape
+    R = geo[0]
+    L = geo[1]
+    hf = geo[7]
+    dth = TWO_PI / n1
+    dz = L / n2
+    dx = R * dth
+    u_mean = 0.5 * R * (kin[8] + kin[9])
+    hmin = 1e300
+    k_p = rho / 12.0
+    for i in range(n1):
+        th_c = (i + 0.5) * dth
+        th_f = i * dth
+        im = i - 1 if i > 0 else n1 - 1
+        for j in range(n2):
+            z_c = -0.5 * L + (j + 0.5) * dz
+            hc, hdc = gap(th_c, z_c, kin, geo)
+            if hc < hmin:
+                hmin = hc
+            h[i, j] = hc if hc > hf else hf
+            hdot[i, j] = hdc
+            a_st[i, j] = rho * dx * dz
+            # circumferential face i-1/2
+            hx, _ = gap(th_f, z_c, kin, geo)
+            if hx < hf:
+                hx = hf
+            ef = 0.5 * (eta[i, j] + eta[im, j])
+            g1[i, j] = k_p * hx * hx * hx / ef * dz / dx
+            c1[i, j] = rho * u_mean * hx * dz
+            # axial face j-1/2 (j = 0 is the edge, half a cell away)
+            z_f = -0.5 * L + j * dz
+            hz, _ = gap(th_c, z_f, kin, geo)
+            if hz < hf:
+                hz = hf
+            if j == 0:
+                g2[i, 0] = k_p * hz * hz * hz / eta[i, 0] * dx / (0.5 * dz)
+            else:
+                ef = 0.5 * (eta[i, j] + eta[i, j - 1])
+                g2[i, j] = k_p * hz * hz * hz / ef * dx / dz
+            c2[i, j] = 0.0
+        hz, _ = gap(th_c, 0.5 * L, kin, geo)
+        if hz < hf:
+            hz = hf
+        g2[i, n2] = k_p * hz * hz * hz / eta[i, n2 - 1] * dx / (0.5 * dz)
+        c2[i, n2] = 0.0
+    return hmin

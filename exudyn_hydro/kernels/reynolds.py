@@ -1,0 +1,328 @@
+"""Finite-volume Reynolds equation (paper eqs. (8), (9), (22), (23)) on a cell-centred grid.
+
+The equation is solved as a mass balance of every cell (i, j): net mass outflow = 0, with
+
+    index i: periodic direction (journal: circumference; thrust: angle), n1 cells
+    index j: open direction (journal: axial; thrust: radial), n2 cells, faces j = 0..n2
+
+           face j+1 (g2, c2 at [i, j+1])
+              +-----------+
+   face i     |  cell i,j |   face i+1 (g1, c1 at [i+1, j])
+  (g1,c1[i,j])+-----------+
+              face j (g2, c2 at [i, j])
+
+    R_ij = sum_faces g (p_ij - p_nb)                      Poiseuille, g = rho h^3 / (12 eta) * area/distance
+         + c_out F_upwind - c_in F_upwind                 Couette (index i) and centrifugal (index j)
+                                                          mass flow, first-order upwind in F
+         + a_ij (F_ij hdot_ij + h_ij (F_ij - F_old_ij) / dt)   storage, a = rho * cell area
+
+in kg/s. p is the absolute pressure (Pa); F the lubricant fraction: 1 for the full-film
+models, F(p, T) of eq. (20) for the two-phase model (so that c F = c p F_D as in eq. (22)).
+The storage term splits d(h F)/dt into the kinematic squeeze F dh/dt, which uses the exact
+gap rate of the kinematics, and h dF/dt taken against the last accepted state F_old.
+Cells with fixed[i, j] >= 0 are held at their pressure (supply features, feature id = value).
+The boundary faces j = 0 and j = n2 connect to the boundary pressures pb_lo[i], pb_hi[i]
+through g2[:, 0] and g2[:, n2] (zero for a sealed edge); fluid entering through them has
+fraction Fb_lo / Fb_hi.
+
+The solver is a non-linear line Gauss-Seidel: one Newton step on every line of index i
+(a periodic tridiagonal system), then on every line of index j (tridiagonal), repeated until
+the largest pressure update is below tol times the pressure span. Upwinding puts the Couette
+coupling on the tridiagonal band, so each line step is an exact Newton step of that line.
+"""
+import numpy as np
+
+from .._jit import jit
+from .tridiag import thomas, thomas_periodic
+from .two_phase import fraction_and_slope
+
+MODEL_NONE = 0
+MODEL_HALF_SOMMERFELD = 1
+MODEL_REYNOLDS = 2
+MODEL_TWO_PHASE = 3
+MODEL_JFO = 4
+
+
+@jit
+def update_fraction_field(p, T, F, dF, r0, alpha_b, p0, T0):
+    """F and dF/dp of the two-phase model on every cell (in place)."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        for j in range(n2):
+            f, s = fraction_and_slope(p[i, j], T[i, j], r0, alpha_b, p0, T0)
+            F[i, j] = f
+            dF[i, j] = s
+
+
+@jit
+def cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                  a_st, h, hdot, F_old, inv_dt):
+    """Net mass outflow (kg/s) of cell (i, j); see the module docstring."""
+    n1, n2 = p.shape
+    im = i - 1 if i > 0 else n1 - 1
+    ip = i + 1 if i < n1 - 1 else 0
+    pij = p[i, j]
+    Fi = F[i, j]
+    # selects rather than if-blocks: numba/LLVM compiles the if-block form of these
+    # neighbour reads ~30x slower (measured), the select form stays branch-free
+    jm = j - 1 if j > 0 else 0
+    jp = j + 1 if j < n2 - 1 else n2 - 1
+    p_lo = p[i, jm] if j > 0 else pb_lo[i]
+    p_hi = p[i, jp] if j < n2 - 1 else pb_hi[i]
+    f_lo = F[i, jm] if j > 0 else Fb_lo
+    f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
+    r = (g1[i, j] * (pij - p[im, j]) + g1[ip, j] * (pij - p[ip, j])
+         + g2[i, j] * (pij - p_lo) + g2[i, j + 1] * (pij - p_hi))
+    c = c1[ip, j]
+    r += c * (Fi if c > 0.0 else F[ip, j])
+    c = c1[i, j]
+    r -= c * (F[im, j] if c > 0.0 else Fi)
+    c = c2[i, j + 1]
+    r += c * (Fi if c > 0.0 else f_hi)
+    c = c2[i, j]
+    r -= c * (f_lo if c > 0.0 else Fi)
+    r += a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
+    return r
+
+
+@jit
+def _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt):
+    """d(residual)/dF_ij from the cell's own upwinded faces and storage (kg/s)."""
+    n1 = c1.shape[0]
+    ip = i + 1 if i < n1 - 1 else 0
+    k = 0.0
+    if c1[ip, j] > 0.0:
+        k += c1[ip, j]
+    if c1[i, j] < 0.0:
+        k -= c1[i, j]
+    if c2[i, j + 1] > 0.0:
+        k += c2[i, j + 1]
+    if c2[i, j] < 0.0:
+        k -= c2[i, j]
+    k += a_st[i, j] * (hdot[i, j] + h[i, j] * inv_dt)
+    return k
+
+
+@jit
+def _sum_conductance(i, j, g1, g2):
+    n1 = g1.shape[0]
+    ip = i + 1 if i < n1 - 1 else 0
+    return g1[i, j] + g1[ip, j] + g2[i, j] + g2[i, j + 1]
+
+
+@jit
+def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
+    pn = p[i, j] + delta
+    if two_phase:
+        # positivity: a Newton step from the full-film side overshoots deep into the
+        # cavitated range; allow at most a tenfold drop of the absolute pressure per step
+        if pn < 0.1 * p[i, j]:
+            pn = 0.1 * p[i, j]
+        f, s = fraction_and_slope(pn, T[i, j], r0, alpha_b, p0, T0)
+        F[i, j] = f
+        dF[i, j] = s
+    change = abs(pn - p[i, j])
+    p[i, j] = pn
+    return change
+
+
+@jit
+def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, w1, w2):
+    """One line-Newton sweep over all i-lines then all j-lines; returns the largest |dp| (Pa).
+
+    w1: scratch (8, n1), w2: scratch (8, n2).
+    """
+    n1, n2 = p.shape
+    big = 0.0
+    lo = w1[0]
+    di = w1[1]
+    up = w1[2]
+    rhs = w1[3]
+    x = w1[4]
+    for j in range(n2):
+        nfree = 0
+        for i in range(n1):
+            if fixed[i, j] >= 0:
+                lo[i] = 0.0
+                up[i] = 0.0
+                di[i] = 1.0
+                rhs[i] = 0.0
+                continue
+            nfree += 1
+            im = i - 1 if i > 0 else n1 - 1
+            ip = i + 1 if i < n1 - 1 else 0
+            rhs[i] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                    a_st, h, hdot, F_old, inv_dt)
+            dd = _sum_conductance(i, j, g1, g2)
+            ll = -g1[i, j]
+            uu = -g1[ip, j]
+            if two_phase:
+                dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+                if c1[i, j] > 0.0:
+                    ll -= c1[i, j] * dF[im, j]
+                if c1[ip, j] < 0.0:
+                    uu += c1[ip, j] * dF[ip, j]
+                # a closing gap can make the storage slope negative; keep the line
+                # diagonally dominant so the Newton step stays a contraction
+                dmin = abs(ll) + abs(uu)
+                if dd < dmin:
+                    dd = dmin + 1e-30
+            lo[i] = ll
+            di[i] = dd
+            up[i] = uu
+        if nfree == 0:
+            continue
+        thomas_periodic(n1, lo, di, up, rhs, x, w1[5], w1[6], w1[7])
+        for i in range(n1):
+            if fixed[i, j] < 0:
+                c = _apply_update(p, F, dF, i, j, omega * x[i], two_phase,
+                                  T, r0, alpha_b, p0, T0)
+                if c > big:
+                    big = c
+    lo = w2[0]
+    di = w2[1]
+    up = w2[2]
+    rhs = w2[3]
+    x = w2[4]
+    for i in range(n1):
+        nfree = 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                lo[j] = 0.0
+                up[j] = 0.0
+                di[j] = 1.0
+                rhs[j] = 0.0
+                continue
+            nfree += 1
+            rhs[j] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                    a_st, h, hdot, F_old, inv_dt)
+            dd = _sum_conductance(i, j, g1, g2)
+            ll = -g2[i, j] if j > 0 else 0.0
+            uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
+            if two_phase:
+                dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+                if j > 0 and c2[i, j] > 0.0:
+                    ll -= c2[i, j] * dF[i, j - 1]
+                if j < n2 - 1 and c2[i, j + 1] < 0.0:
+                    uu += c2[i, j + 1] * dF[i, j + 1]
+                dmin = abs(ll) + abs(uu)
+                if dd < dmin:
+                    dd = dmin + 1e-30
+            lo[j] = ll
+            di[j] = dd
+            up[j] = uu
+        if nfree == 0:
+            continue
+        thomas(n2, lo, di, up, rhs, x, w2[5])
+        for j in range(n2):
+            if fixed[i, j] < 0:
+                c = _apply_update(p, F, dF, i, j, omega * x[j], two_phase,
+                                  T, r0, alpha_b, p0, T0)
+                if c > big:
+                    big = c
+    return big
+
+
+@jit
+def pressure_span(p, floor):
+    lo = p[0, 0]
+    hi = p[0, 0]
+    n1, n2 = p.shape
+    for i in range(n1):
+        for j in range(n2):
+            v = p[i, j]
+            if v < lo:
+                lo = v
+            if v > hi:
+                hi = v
+    s = hi - lo
+    return s if s > floor else floor
+
+
+@jit
+def max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
+                 inv_dt, fixed):
+    """Largest |R_ij| over free cells, normalised by the largest total face flow (-)."""
+    n1, n2 = p.shape
+    rmax = 0.0
+    scale = 1e-300
+    for i in range(n1):
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                continue
+            r = abs(cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                  a_st, h, hdot, F_old, inv_dt))
+            if r > rmax:
+                rmax = r
+            ip = i + 1 if i < n1 - 1 else 0
+            s = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
+                 + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
+                 + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
+            if s > scale:
+                scale = s
+    return rmax / scale
+
+
+@jit
+def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                 F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
+                 max_iter, w1, w2, stats):
+    """Iterate line sweeps to convergence (full-film or two-phase).
+
+    stats[0] <- iterations, stats[1] <- last relative pressure update,
+    stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
+    """
+    it = 0
+    rel = 1.0
+    floor = 1.0
+    while it < max_iter:
+        it += 1
+        d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                        hdot, F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
+                        omega, w1, w2)
+        rel = d / pressure_span(p, floor)
+        if rel < tol:
+            break
+    stats[0] = it
+    stats[1] = rel
+    stats[2] = max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                            hdot, F_old, inv_dt, fixed)
+    stats[3] = 1.0 if rel < tol else 0.0
+
+
+@jit
+def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
+               inv_dt, fixed, supply_out, flows):
+    """Mass flows (kg/s) of a solved field.
+
+    flows[0] outflow through the j = 0 edge, flows[1] through the j = n2 edge,
+    flows[2] storage rate of all cells, flows[3] sum of the free-cell residuals
+    (the balance error: edges + storage - supply).
+    supply_out[k] <- mass flow fed into the film by supply feature k.
+    """
+    n1, n2 = p.shape
+    for k in range(supply_out.shape[0]):
+        supply_out[k] = 0.0
+    lo_out = 0.0
+    hi_out = 0.0
+    stor = 0.0
+    err = 0.0
+    for i in range(n1):
+        c = c2[i, 0]
+        lo_out += g2[i, 0] * (p[i, 0] - pb_lo[i]) - c * (Fb_lo if c > 0.0 else F[i, 0])
+        c = c2[i, n2]
+        hi_out += g2[i, n2] * (p[i, n2 - 1] - pb_hi[i]) + c * (F[i, n2 - 1] if c > 0.0 else Fb_hi)
+        for j in range(n2):
+            stor += a_st[i, j] * (F[i, j] * hdot[i, j] + h[i, j] * (F[i, j] - F_old[i, j]) * inv_dt)
+            r = cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                              a_st, h, hdot, F_old, inv_dt)
+            k = fixed[i, j]
+            if k >= 0:
+                supply_out[k] += r
+            else:
+                err += r
+    flows[0] = lo_out
+    flows[1] = hi_out
+    flows[2] = stor
+    flows[3] = err
