@@ -11,8 +11,10 @@ from numba import njit
 #: reference counting -- which otherwise costs ~150 ns on every call of a per-cell helper
 #: that takes a dozen arrays (measured: 160 us vs 6 us for one residual pass on 64x16).
 #: A kernel that tried to allocate would fail to compile: the rule "no allocation in the
-#: per-step path" is enforced by the compiler.
-JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, _nrt=False)
+#: per-step path" is enforced by the compiler. ``error_model="numpy"``: a division by zero
+#: gives inf/NaN instead of raising (kernels guard their divisions, and every solver checks
+#: its result for convergence), which saves the per-division exception branch.
+JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, _nrt=False, error_model="numpy")
 
 
 def jit(fn):

@@ -60,8 +60,8 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
     """Fill the face coefficients of reynolds.py for a journal film.
 
     eta (n1, n2) cell viscosity (Pa s), rho density (kg/m^3). Returns the smallest
-    geometric gap (m), which is negative where the surfaces overlap; the film itself is
-    limited to h >= h_floor = geo[7].
+    gap (m) over cell centres and faces, negative where the surfaces overlap; the film
+    itself is limited to h >= h_floor = geo[7].
     """
     n1, n2 = h.shape
     R = geo[0]
@@ -87,6 +87,8 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
             a_st[i, j] = rho * dx * dz
             # circumferential face i-1/2
             hx, _ = gap(th_f, z_c, kin, geo)
+            if hx < hmin:
+                hmin = hx
             if hx < hf:
                 hx = hf
             ef = 0.5 * (eta[i, j] + eta[im, j])
@@ -95,6 +97,8 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
             # axial face j-1/2 (j = 0 is the edge, half a cell away)
             z_f = -0.5 * L + j * dz
             hz, _ = gap(th_c, z_f, kin, geo)
+            if hz < hmin:
+                hmin = hz
             if hz < hf:
                 hz = hf
             if j == 0:
@@ -104,6 +108,8 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
                 g2[i, j] = k_p * hz * hz * hz / ef * dx / dz
             c2[i, j] = 0.0
         hz, _ = gap(th_c, 0.5 * L, kin, geo)
+        if hz < hmin:
+            hmin = hz
         if hz < hf:
             hz = hf
         g2[i, n2] = k_p * hz * hz * hz / eta[i, n2 - 1] * dx / (0.5 * dz)

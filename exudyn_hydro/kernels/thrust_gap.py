@@ -1,0 +1,124 @@
+"""Thrust film gap h(phi, r, t), its rate, and the finite-volume face coefficients on a polar grid.
+
+Frame (right-handed, attached to the pad carrier): z is the bearing axis pointing from the
+carrier surface towards the runner surface; phi is measured from x towards y, which is the
+direction in which the runner moves for omega_runner > 0; r is the radius. The runner face is
+turned by the small angles (tilt_x, tilt_y) about the carrier's x and y axes, so that
+
+    h(phi, r) = h_p(phi) + z + r (tilt_x sin(phi) - tilt_y cos(phi))
+    dh/dt     =            vz + r (w_x   sin(phi) - w_y   cos(phi))
+
+with h_p the pad profile (depth below the land: groove, taper, land = 0) and z the land gap at
+the axis. A tilt about +x opens the gap at +y (Rx turns the point (0, y, 0) to z = +y tilt_x).
+
+Finite-volume coefficients for reynolds.py (index i = angle, periodic; j = radius):
+
+    i-face at phi_i between the centres phi_{i-1}, phi_i (1-D Reynolds integrated exactly
+    across the interval, so that a step or taper anywhere inside is captured):
+        I_n = int_{phi_{i-1}}^{phi_i} h^-n dphi       (Gauss points on each smooth piece)
+        g1 = rho ln(r_{j+1/2} / r_{j-1/2}) / (12 eta I_3)                  (kg/(s Pa))
+        c1 = rho (Omega / 2) r_j dr (I_2 / I_3)       Omega = omega_runner - omega_carrier
+    The Couette term is exact for h independent of r: int r dr = r_j dr.
+    j-face at r_f (parallel conductances of the cell's angular span):
+        g2 = rho r_f / (12 eta dr_f) int_cell h^3 dphi      (dr_f half a cell at the edges)
+        c2 = rho^2 / eta int_cell h^3 dphi (u_S^2/40 + u_S u_H/30 + u_H^2/40),
+             u_S = omega_runner r_f, u_H = omega_carrier r_f
+    which is rho q_r r_f dphi with the centrifugal radial mass flux of eq. (9),
+    q_r = rho h^3 / (eta r) (u_S^2/40 + u_S u_H/30 + u_H^2/40) (derived from
+    eta d^2v/dz^2 = -rho u_phi(z)^2 / r with u_phi linear across the gap, v = 0 at the walls).
+    cell: h, hdot = cell averages over its angle (the film mass is exact for a step inside the
+    cell), a_st = rho r_j dr dphi (the exact annulus area).
+
+The Couette velocity is relative to the carrier because the grid (and the profile) is fixed
+to it; the centrifugal flow uses the absolute surface speeds, as eq. (9). Coriolis terms of
+a rotating carrier frame are neglected (thin film, as the paper).
+
+Quadrature arrays (built once by the film class, see films.thrust):
+    qf (n1, nq, 4): for the interval of i-face i: weight (rad), h_p (m), cos, sin at each node;
+    nqf (n1,) int64: number of used nodes; qc, nqc the same for the cell interval
+    [phi_i, phi_{i+1}]. Radii: rc (n2,) cell centres, rf (n2 + 1,) faces (m).
+
+Kinematics vector ``kin`` (SI):
+    0 z, 1 tilt_x, 2 tilt_y, 3 vz, 4 wx, 5 wy, 6 omega_runner, 7 omega_carrier
+"""
+import math
+
+from .._jit import jit
+
+KIN_SIZE = 8
+
+
+@jit
+def node_gap(hp, c, s, r, kin):
+    """Gap (m) at a node of profile depth hp, cos/sin of its angle, radius r (no floor)."""
+    return hp + kin[0] + r * (kin[1] * s - kin[2] * c)
+
+
+@jit
+def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qf, nqf, qc, nqc, eta,
+                        g1, c1, g2, c2, a_st, h, hdot):
+    """Fill the face coefficients of reynolds.py for a thrust film (see module docstring).
+
+    eta (n1, n2) cell viscosity (Pa s). Returns the smallest geometric gap (m) at the
+    quadrature nodes (negative where the surfaces overlap); the film itself uses
+    max(h, h_floor) at every node.
+    """
+    n1, n2 = h.shape
+    om = kin[6] - kin[7]
+    wS = kin[6]
+    wH = kin[7]
+    cf = (wS * wS / 40.0 + wS * wH / 30.0 + wH * wH / 40.0) if centrifugal else 0.0
+    hmin = 1e300
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        for jf in range(n2 + 1):
+            # radial face jf at rf[jf]: int_cell h^3 dphi
+            r = rf[jf]
+            i3 = 0.0
+            for q in range(nqc[i]):
+                hn = node_gap(qc[i, q, 1], qc[i, q, 2], qc[i, q, 3], r, kin)
+                hmin = hn if hn < hmin else hmin
+                hn = hn if hn > h_floor else h_floor
+                i3 += qc[i, q, 0] * hn * hn * hn
+            if jf == 0:
+                e = eta[i, 0]
+                drf = rc[0] - rf[0]
+            elif jf == n2:
+                e = eta[i, n2 - 1]
+                drf = rf[n2] - rc[n2 - 1]
+            else:
+                e = 0.5 * (eta[i, jf] + eta[i, jf - 1])
+                drf = rc[jf] - rc[jf - 1]
+            g2[i, jf] = rho * r * i3 / (12.0 * e * drf)
+            c2[i, jf] = rho * rho * i3 * cf * r * r / e
+            if jf == n2:
+                continue
+            j = jf
+            r = rc[j]
+            dr = rf[j + 1] - rf[j]
+            # cell averages of h and dh/dt
+            sh = 0.0
+            shd = 0.0
+            for q in range(nqc[i]):
+                cq = qc[i, q, 2]
+                sq = qc[i, q, 3]
+                hn = node_gap(qc[i, q, 1], cq, sq, r, kin)
+                hn = hn if hn > h_floor else h_floor
+                sh += qc[i, q, 0] * hn
+                shd += qc[i, q, 0] * (kin[3] + r * (kin[4] * sq - kin[5] * cq))
+            h[i, j] = sh / dphi
+            hdot[i, j] = shd / dphi
+            a_st[i, j] = rho * r * dr * dphi
+            # i-face: exact 1-D integrals between the centres i-1 and i
+            i3 = 0.0
+            i2 = 0.0
+            for q in range(nqf[i]):
+                hn = node_gap(qf[i, q, 1], qf[i, q, 2], qf[i, q, 3], r, kin)
+                hn = hn if hn > h_floor else h_floor
+                v = 1.0 / (hn * hn)
+                i2 += qf[i, q, 0] * v
+                i3 += qf[i, q, 0] * v / hn
+            e = 0.5 * (eta[i, j] + eta[im, j])
+            g1[i, j] = rho * math.log(rf[j + 1] / rf[j]) / (12.0 * e * i3)
+            c1[i, j] = rho * 0.5 * om * r * dr * i2 / i3
+    return hmin

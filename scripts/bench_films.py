@@ -1,0 +1,101 @@
+"""Benchmark: time per warm-started journal-film solve, per cavitation model and grid.
+
+Each timed call solves a state neighbouring the committed one (as in a time step: the
+journal moved by a small step along a whirl orbit), after committing the previous
+state. Prints medians over repeated calls and the first-call compile time (measured in a
+fresh process with an empty numba cache). A benchmark, not a test:
+
+    python scripts/bench_films.py [--repeat 200] [--json out.json]
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+
+def case(model, n_circ, n_axial):
+    import exudyn_hydro as eh
+    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
+    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
+                            z_start=-0.003, z_end=0.003)
+    return eh.JournalFilm(geo, lub, n_circ=n_circ, n_axial=n_axial, cavitation=model,
+                          supply=(groove,))
+
+
+def time_model(model, n_circ, n_axial, repeat, step=1e-3):
+    """Median/quartile wall time (s) of warm-started solves along a whirl orbit."""
+    f = case(model, n_circ, n_axial)
+    omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
+    dt = step / whirl  # orbit advances by `step` rad per time step
+    kin = f.kinematics(omega_journal=omega)
+
+    def set_state(t):
+        a = whirl * t
+        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
+        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+
+    set_state(0.0)
+    f.solve_kin(kin, dt)
+    for k in range(20):            # settle the history on the orbit
+        set_state(k * dt)
+        f.solve_kin(kin, dt)
+        f.commit()
+    times, iters = [], []
+    for k in range(20, 20 + repeat):
+        set_state(k * dt)
+        t0 = time.perf_counter()
+        out = f.solve_kin(kin, dt)
+        times.append(time.perf_counter() - t0)
+        iters.append(out[10])
+        f.commit()
+    t = np.array(times)
+    return np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.median(iters)
+
+
+def compile_time():
+    """First-call time of a fresh process with an empty cache (import + compile + solve)."""
+    code = ("import time; t=time.perf_counter(); import sys; sys.path.insert(0, %r);"
+            "from bench_films import case; f=case('two-phase',16,4);"
+            "f.solve(ex=1e-6, omega_journal=100.0); print(time.perf_counter()-t)"
+            % os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ, NUMBA_CACHE_DIR=tempfile.mkdtemp())
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    return float(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 else float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    import numba
+    import exudyn_hydro
+    print(f"exudyn_hydro {exudyn_hydro.__version__}, numba {numba.__version__}, numpy "
+          f"{np.__version__}, Python {platform.python_version()}, {platform.processor() or platform.machine()}, "
+          f"{os.cpu_count()} cores")
+    rows = []
+    print(f"{'model':>16} {'grid':>7} {'median us':>10} {'IQR us':>15} {'iterations':>10}")
+    for n_circ, n_axial in ((64, 16), (128, 32)):
+        for model in ("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"):
+            med, q1, q3, it = time_model(model, n_circ, n_axial, args.repeat)
+            rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", median_us=med * 1e6,
+                             q1_us=q1 * 1e6, q3_us=q3 * 1e6, iterations=it))
+            print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {med * 1e6:10.1f} "
+                  f"{q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.0f}")
+    ct = compile_time()
+    print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(dict(rows=rows, compile_s=ct), fh, indent=1)
+
+
+if __name__ == "__main__":
+    main()
