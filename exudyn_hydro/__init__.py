@@ -6,9 +6,12 @@ warm start, commit) -> ``elements`` (Exudyn glue) ; ``post`` reads result files.
 from .lubricant import Lubricant, DEFAULT_OIL
 from .constants import Cavitation, CAVITATION_MODELS
 from .films import (JournalGeometry, JournalFilm, JournalResult, FeedHole, AxialGroove,
-                    CircumferentialGroove, FilmConvergenceError)
+                    CircumferentialGroove, FilmConvergenceError, ThrustPadGeometry, ThrustFilm,
+                    ThrustResult, DoubleActingThrustBearing, operating_point,
+                    OperatingPoint)
 
 __version__ = "0.1.0"
 __all__ = ["Lubricant", "DEFAULT_OIL", "Cavitation", "CAVITATION_MODELS", "JournalGeometry",
            "JournalFilm", "JournalResult", "FeedHole", "AxialGroove", "CircumferentialGroove",
-           "FilmConvergenceError"]
+           "FilmConvergenceError", "ThrustPadGeometry", "ThrustFilm", "ThrustResult",
+           "DoubleActingThrustBearing", "operating_point", "OperatingPoint"]

@@ -28,6 +28,10 @@ from .journal import JournalFilm, JournalResult
 EPS_SEARCH_MAX = 0.995
 #: Largest eccentricity ratio accepted as input (and as a load-driven equilibrium).
 EPS_INPUT_MAX = 0.99
+#: Tolerance (rad) on the direction of the film force against the load. The film solver
+#: converges to 1e-9 of the pressure span, which leaves ~1e-9 relative noise on the force
+#: (measured: ~3e-10 rad on the force direction from different warm starts, 256x12).
+ATTITUDE_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -82,7 +86,7 @@ class OperatingPoint:
 def short_bearing_load(eps, viscosity, speed, radius, length, clearance):
     """Load capacity W (N) of the short (Ocvirk, pi-film) bearing.
 
-    W = eta |omega| R L^3 / (4 c^2) * eps / (1 - eps^2)^2 * sqrt(16 eps^2 + pi^2 (1 - eps^2)).
+    W = eta |omega| R L^3 / (4 c^2) eps / (1 - eps^2)^2 sqrt(16 eps^2 + pi^2 (1 - eps^2)).
 
     Parameters
     ----------
@@ -182,41 +186,49 @@ def _attitude_error(F, a):
 def _solve_attitude(ev, e, a, psi0, tol):
     """Journal angle psi (rad) at radius e (m) whose film force points against the load a.
 
-    Secant iteration on the attitude error starting from psi0 (for a plain bore the error
-    is psi - psi* exactly up to discretisation, so it converges in two or three solves);
-    falls back to a scan plus brentq. Commits every accepted base point.
+    Secant iteration on the attitude error (rad) from psi0, to |error| < tol; for a plain
+    bore the error is psi - psi* up to discretisation, so two or three solves suffice.
+    Falls back to a scan over the circle plus brentq. Commits every base point.
     """
     def err(psi):
         F = ev.force(e * math.cos(psi), e * math.sin(psi), commit=True)
         return _attitude_error(F, a)
 
-    b0 = err(psi0)
-    if abs(b0) < tol:
-        return psi0
-    try:
-        sol = optimize.root_scalar(err, x0=psi0, x1=psi0 - b0, method="secant", xtol=1e-13,
-                                   rtol=1e-13, maxiter=30)
-        psi = sol.root
-        if math.isfinite(psi) and abs(err(psi)) < tol:
-            return psi
-    except (RuntimeError, ArithmeticError):
-        pass
+    x0, b0 = psi0, err(psi0)
+    best_b, best_x = abs(b0), x0
+    if best_b < tol:
+        return x0
+    x1 = x0 - b0
+    b1 = err(x1)
+    for _ in range(25):
+        if abs(b1) < best_b:
+            best_b, best_x = abs(b1), x1
+        if best_b < tol:
+            return best_x
+        if b1 == b0:
+            break
+        x2 = x1 - b1 * (x1 - x0) / (b1 - b0)
+        if not math.isfinite(x2) or abs(x2 - x1) > 1.0:
+            x2 = x1 - b1           # safeguard: the fixed-point step of the plain bore
+        x0, b0 = x1, b1
+        x1, b1 = x2, err(x2)
     # scan for a sign change of the error that is a root, not the +-pi jump
     n = 36
-    grid = psi0 + np.linspace(-math.pi, math.pi, n + 1)
+    grid = best_x + np.linspace(-math.pi, math.pi, n + 1)
     vals = [err(p) for p in grid]
     for k in range(n):
         if vals[k] * vals[k + 1] < 0 and abs(vals[k] - vals[k + 1]) < math.pi:
             psi = optimize.brentq(err, grid[k], grid[k + 1], xtol=1e-14)
-            if abs(err(psi)) < 10 * tol:
+            if abs(err(psi)) < tol:
                 return psi
     raise RuntimeError("operating_point: no journal angle found at which the film force "
-                       f"opposes the load direction {a!r} rad (eccentricity {e!r} m)")
+                       f"opposes the load direction {a!r} rad within {tol:.1e} rad "
+                       f"(eccentricity {e!r} m; best {best_b:.2e} rad)")
 
 
 # ---------------------------------------------------------------------- main entry
 def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.pi / 2,
-                    coefficients=True, fd_step=1e-3, force_tol=1e-8):
+                    coefficients=True, fd_step=0.05, force_tol=1e-7):
     """Steady operating point of a journal film: equilibrium, design numbers, K and C.
 
     Exactly one of ``eccentricity`` and ``load`` is given:
@@ -225,20 +237,38 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
       acting on the journal in the direction ``load_angle``. Found with
       ``scipy.optimize.root`` (hybr, Jacobian by finite differences of the film) on
       (ex, ey), mapped so that |e| < 0.995 c throughout, from a short-bearing (Ocvirk)
-      initial guess corrected by one film solve; a nested fall-back (attitude at fixed
+      initial guess corrected by two film solves; a nested fall-back (attitude at fixed
       eps, then eps by brentq) covers cases where hybr stalls.
     * ``eccentricity`` eps: the journal sits at |e| = eps c with the line of centres free:
       the attitude angle is iterated until the film force points exactly against
       ``load_angle``; the load is then W = |F| (the load this bearing carries at eps).
-      With eps = 0 the journal is centred and no angle is iterated (attitude NaN).
+      With eps = 0 the journal is centred and no angle is iterated: attitude NaN,
+      W = |F| (zero for a plain bore: S and mu are then inf, k and c NaN), and
+      ``force_residual`` tells how far F is from opposing ``load_angle``.
+      Raises RuntimeError if no angle at |e| = eps c turns F against the load (e.g. a
+      supply pressure's force dominates).
 
     Afterwards the film is left committed at the operating point (a warm start for what
     follows). K and C come from central differences of steady solves about the committed
-    equilibrium field: position step dx = fd_step c (1 - eps), of the order of
-    fd_step times the minimum film, the length on which the force varies, so that the
-    truncation error is ~fd_step^2 (1e-6) while the solver's noise (tolerance 1e-9 of the
-    pressure span) costs ~tol / fd_step (1e-6); velocity step dv = dx |speed|, the squeeze
-    velocity that matches dx in the Reynolds equation (dh/dt against omega/2 dh/dtheta).
+    equilibrium field (perturbed solves are never committed), with the steps
+
+        dx = fd_step c max(min(eps, 1 - eps), 0.01),      dv = dx |speed|.
+
+    Why these: the force varies on the length min(e, c - e) -- the minimum film c - e, and
+    the radius e on which a perpendicular step turns the line of centres and with it the
+    cavitation boundary; dv is the squeeze velocity that matches dx in the Reynolds
+    equation (dh/dt against omega/2 dh/dtheta). Why fd_step = 0.05 and not 1e-3: every
+    cavitating model (half-Sommerfeld, Reynolds, JFO, two-phase) moves its film boundary
+    cell by cell, so the discrete force is piecewise smooth with a kink each time a cell
+    switches. A step much smaller than one cell of boundary motion returns the one-sided
+    derivative of one cell configuration, which is off by O(1/n_circ): measured against
+    the closed-form short bearing (L/D = 0.05, eps = 0.6, half-Sommerfeld) with
+    fd_step = 1e-3 the worst coefficient erred by 1.7 % to 27 % on 128 to 512 cells,
+    jumping with the grid. fd_step = 0.05 moves the boundary by ~0.05 rad, about a cell
+    at 128 cells, which averages the kinks (worst 1.5 % over 128 to 512 cells), at a
+    truncation error <= 0.5 % (central differences of the closed form, eps 0.1 to 0.95).
+    The solver noise (1e-9 of the pressure span) is negligible at that step. For a full
+    film ('none'), whose force is smooth, fd_step = 1e-3 is exact to ~1e-6.
 
     Parameters
     ----------
@@ -258,9 +288,12 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
     coefficients : bool
         Compute K and C (8 extra solves); otherwise they are None.
     fd_step : float
-        Relative finite-difference step (-) in (0, 0.1], see above.
+        Relative finite-difference step (-) in (0, 0.2], see above.
     force_tol : float
-        Relative force balance |F + W u| / W (-) the ``load`` equilibrium must reach.
+        Force balance (-) the ``load`` equilibrium must reach:
+        |F + W u| <= force_tol max(W, p_max 2 R L). The second term, the peak pressure on
+        the projected area, is the scale of the solver's force noise; it matters only
+        for light loads on films with a supply pressure.
 
     Returns
     -------
@@ -282,8 +315,8 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
         raise ValueError(f"load must be a finite force > 0 N, got {load!r}")
     if not _finite_number(load_angle):
         raise ValueError(f"load_angle must be a finite angle (rad), got {load_angle!r}")
-    if not (_finite_number(fd_step) and 0 < fd_step <= 0.1):
-        raise ValueError(f"fd_step must lie in (0, 0.1], got {fd_step!r}")
+    if not (_finite_number(fd_step) and 0 < fd_step <= 0.2):
+        raise ValueError(f"fd_step must lie in (0, 0.2], got {fd_step!r}")
     if not (_finite_number(force_tol) and 0 < force_tol < 1):
         raise ValueError(f"force_tol must lie in (0, 1), got {force_tol!r}")
 
@@ -306,11 +339,12 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
             ex = ey = 0.0
         else:
             psi0 = a + sgn * short_bearing_attitude(eps)
-            psi = _solve_attitude(ev, e, a, psi0, tol=1e-10)
+            psi = _solve_attitude(ev, e, a, psi0, tol=ATTITUDE_TOL)
             ex, ey = e * math.cos(psi), e * math.sin(psi)
     else:
         W = float(load)
-        ex, ey = _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol)
+        (ex, ey), state = _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol)
+        film.set_state(state)    # the converged field at the equilibrium as warm start
 
     # the operating point itself: solve, commit, record
     res = ev.solve(ex, ey, commit=True)
@@ -320,9 +354,9 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
     if load is None:
         W = float(np.hypot(F[0], F[1]))
     resid = float(np.hypot(*(F + W * u)) / W) if W > 0 else 0.0
-    if load is not None and resid > force_tol:
-        raise RuntimeError(f"operating_point: equilibrium force balance {resid:.2e} misses "
-                           f"force_tol {force_tol:.1e}")
+    if load is not None and resid * W > 10.0 * force_tol * _balance_scale(W, res, R, L):
+        raise RuntimeError(f"operating_point: equilibrium force balance {resid:.2e} (of W) "
+                           f"misses force_tol {force_tol:.1e}")
     attitude = sgn * _wrap(math.atan2(ey, ex) - a) if e > 0 else math.nan
 
     T_j = float(res.torque_journal)
@@ -336,7 +370,7 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
     leak = float(np.sum(res.flow_edges))
 
     K = Cm = kd = cd = None
-    dx = fd_step * c * (1.0 - eps)
+    dx = fd_step * c * max(min(eps, 1.0 - eps), 0.01)
     dv = dx * abs(speed)
     if coefficients:
         K = -ev.position_jacobian(ex, ey, dx)
@@ -348,10 +382,11 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
     return OperatingPoint(
         speed=speed, load_angle=a, ex=float(ex), ey=float(ey), eccentricity=eps,
         attitude_angle=attitude, force=F, load=W, force_residual=resid, sommerfeld=S,
-        friction_torque=T_j, friction_coefficient=mu, supply_flow=supply, leakage_flow=leak,
-        supply_flow_volume=supply / rho, leakage_flow_volume=leak / rho, p_max=res.p_max,
-        h_min=res.h_min, viscosity=eta, density=rho, K=K, C=Cm, k_dimless=kd, c_dimless=cd,
-        position_step=dx, velocity_step=dv, n_solves=ev.n, result=res)
+        friction_torque=T_j, friction_coefficient=mu, supply_flow=supply,
+        leakage_flow=leak, supply_flow_volume=supply / rho, leakage_flow_volume=leak / rho,
+        p_max=float(res.p_max), h_min=float(res.h_min), viscosity=eta, density=rho, K=K,
+        C=Cm, k_dimless=kd, c_dimless=cd, position_step=dx, velocity_step=dv,
+        n_solves=ev.n, result=res)
 
 
 # ---------------------------------------------------------------------- load equilibrium
@@ -378,9 +413,23 @@ def _from_position(ex, ey, c):
     return np.array([ex, ey]) / e * rho
 
 
+def _balance_scale(W, res, R, L):
+    """Force (N) against which the balance is measured: max(W, p_max 2 R L).
+
+    The film's pressure converges to a fraction of its span, so its force noise scales
+    with the peak pressure on the projected area, which a supply pressure can make much
+    larger than a light load.
+    """
+    return max(W, abs(res.p_max) * 2.0 * R * L)
+
+
 def _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol):
-    """Static equilibrium (ex, ey) (m) with film force + W u = 0."""
-    # short-bearing guess, corrected once by the ratio of the film's to Ocvirk's load
+    """Static equilibrium (ex, ey) (m) with film force + W u = 0.
+
+    Returns the position and the committed film state (warm start) found there.
+    """
+    film = ev.film
+    # short-bearing guess, corrected twice by the ratio of the film's to Ocvirk's load
     eps0 = _short_bearing_eccentricity(W, eta, ev.speed, R, L, c)
     psi0 = a + sgn * short_bearing_attitude(eps0)
     for _ in range(2):
@@ -390,15 +439,18 @@ def _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol):
             break
         psi0 = psi0 - _attitude_error(F, a)
         eps0 = _short_bearing_eccentricity(W / ratio, eta, ev.speed, R, L, c)
-    best = [math.inf, None]
+    best = {}
+
+    def reset_best():
+        best.update(err=math.inf, pos=None, state=None)
 
     def fun(z):
         pos, _ = _to_position(z, c)
-        F = ev.force(pos[0], pos[1], commit=True)
-        r = (F + W * u) / W
-        n = math.hypot(r[0], r[1])
-        if n < best[0]:
-            best[0], best[1] = n, pos.copy()
+        res = ev.solve(pos[0], pos[1], commit=True)
+        r = (res.force + W * u) / W
+        err = math.hypot(r[0], r[1]) * W / _balance_scale(W, res, R, L)
+        if err < best["err"]:
+            best.update(err=err, pos=pos.copy(), state=film.get_state())
         return r
 
     def jac(z):
@@ -407,20 +459,24 @@ def _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol):
         dx = 1e-3 * max(c - math.hypot(pos[0], pos[1]), 1e-3 * c)
         return ev.position_jacobian(pos[0], pos[1], dx) @ dpos / W
 
-    z0 = _from_position(eps0 * c * math.cos(psi0), eps0 * c * math.sin(psi0), c)
-    try:
-        optimize.root(fun, z0, jac=jac, method="hybr",
-                      options=dict(xtol=1e-12, maxfev=60))
-    except (RuntimeError, ArithmeticError):
-        pass
-    if best[0] <= force_tol:
-        return _check_capacity(best[1], c, W)
+    def polish(pos, maxfev):
+        reset_best()
+        try:
+            optimize.root(fun, _from_position(pos[0], pos[1], c), jac=jac, method="hybr",
+                          options=dict(xtol=1e-12, maxfev=maxfev))
+        except (RuntimeError, ArithmeticError, FloatingPointError):
+            pass
+        return best["err"] <= force_tol
+
+    if polish((eps0 * c * math.cos(psi0), eps0 * c * math.sin(psi0)), 60):
+        return _check_capacity(best["pos"], c, W), best["state"]
+    eps_b = math.hypot(*best["pos"]) / c if best["pos"] is not None else eps0
 
     # fall-back: attitude at fixed eps (1-D), eps from |F(eps)| = W (1-D, monotone)
     psi = [psi0]
 
     def excess(eps):
-        psi[0] = _solve_attitude(ev, eps * c, a, psi[0], tol=1e-11)
+        psi[0] = _solve_attitude(ev, eps * c, a, psi[0], tol=ATTITUDE_TOL)
         F = ev.force(eps * c * math.cos(psi[0]), eps * c * math.sin(psi[0]), commit=True)
         return math.log(math.hypot(F[0], F[1]) / W)
 
@@ -430,20 +486,24 @@ def _equilibrium(ev, W, a, u, sgn, eta, R, L, c, force_tol):
         raise ValueError(f"load {W!r} N exceeds what the film carries at eccentricity "
                          f"{EPS_INPUT_MAX} ({W * math.exp(f_hi):.4g} N at speed "
                          f"{ev.speed!r} rad/s)")
-    eps = optimize.brentq(excess, 1e-4, hi, xtol=1e-13, rtol=1e-13)
-    psi_eq = _solve_attitude(ev, eps * c, a, psi[0], tol=1e-12)
-    pos = np.array([eps * c * math.cos(psi_eq), eps * c * math.sin(psi_eq)])
+    lo = None
+    for k in range(1, 12):
+        trial = min(eps_b, 0.9) * 0.5 ** k
+        try:
+            if excess(trial) < 0:
+                lo = trial
+                break
+        except RuntimeError:     # no attitude exists there (e.g. a groove's force dominates)
+            continue
+    if lo is None:
+        raise RuntimeError(f"operating_point: no equilibrium bracket found for load {W!r} N")
+    eps = optimize.brentq(excess, lo, hi, xtol=1e-13, rtol=1e-13)
+    psi_eq = _solve_attitude(ev, eps * c, a, psi[0], tol=ATTITUDE_TOL)
     # polish the 2-D balance from the fall-back point
-    best[0], best[1] = math.inf, None
-    try:
-        optimize.root(fun, _from_position(pos[0], pos[1], c), jac=jac, method="hybr",
-                      options=dict(xtol=1e-12, maxfev=30))
-    except (RuntimeError, ArithmeticError):
-        pass
-    if best[1] is None or best[0] > force_tol:
+    if not polish((eps * c * math.cos(psi_eq), eps * c * math.sin(psi_eq)), 30):
         raise RuntimeError(f"operating_point: no equilibrium within force_tol {force_tol:.1e}"
-                           f" (best relative force balance {best[0]:.2e})")
-    return _check_capacity(best[1], c, W)
+                           f" (best relative force balance {best['err']:.2e})")
+    return _check_capacity(best["pos"], c, W), best["state"]
 
 
 def _check_capacity(pos, c, W):

@@ -323,7 +323,8 @@ class ThrustFilm:
         self.r_faces = np.linspace(g.r_in, g.r_out, n2 + 1)  #: radial faces (m)
         self.r = 0.5 * (self.r_faces[1:] + self.r_faces[:-1])  #: cell-centre radii (m)
         faces = phi0 + np.arange(n1) * dphi
-        self._qf, self._nqf = _quadrature(faces - 0.5 * dphi, faces + 0.5 * dphi, g, phi0)
+        self._qa, self._nqa = _quadrature(faces - 0.5 * dphi, faces, g, phi0)
+        self._qb, self._nqb = _quadrature(faces, faces + 0.5 * dphi, g, phi0)
         self._qc, self._nqc = _quadrature(faces, faces + dphi, g, phi0)
         self._cs = np.ascontiguousarray(np.stack([np.cos(self.phi), np.sin(self.phi)], axis=1))
 
@@ -353,6 +354,17 @@ class ThrustFilm:
                 self._fixed[ck] = k
             self._pfix[self._fixed >= 0] = self.p_ambient + self.supply_pressure
             self.n_feeds = nseg_model
+        fed = self._fixed >= 0
+        fed_m = np.roll(fed, 1, axis=0)     # cell i-1
+        self._fmode = np.zeros(shape, dtype=np.int64)
+        self._fmode[fed_m & ~fed] = 1
+        self._fmode[fed & ~fed_m] = 2
+        rc, rf = self.r, self.r_faces
+        self._gmul2 = np.ones((n1, n2 + 1))
+        for jf in range(1, n2):
+            lo, hi = fed[:, jf - 1], fed[:, jf]
+            self._gmul2[lo & ~hi, jf] = (rc[jf] - rc[jf - 1]) / (rc[jf] - rf[jf])
+            self._gmul2[hi & ~lo, jf] = (rc[jf] - rc[jf - 1]) / (rf[jf] - rc[jf - 1])
         self._pb_lo = np.full(n1, self.p_ambient)
         self._pb_hi = np.full(n1, self.p_ambient)
 
@@ -444,8 +456,8 @@ class ThrustFilm:
         if self.periodic_segment:
             self._check_kin(kin)
         self._prm[13] = 0.0 if math.isinf(dt) else 1.0 / dt
-        thrust_step(kin, self._prm, self.r, self.r_faces, self._qf, self._nqf, self._qc,
-                    self._nqc, self._cs, self._eta, self._T, self._p, self._F, self._dF,
+        thrust_step(kin, self._prm, self.r, self.r_faces, self._qa, self._nqa, self._qb,
+                    self._nqb, self._qc, self._nqc, self._fmode, self._gmul2, self._cs, self._eta, self._T, self._p, self._F, self._dF,
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                     self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                     self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out)

@@ -45,7 +45,7 @@ OUT_SIZE = 17
 
 
 @jit
-def thrust_step(kin, prm, rc, rf, qf, nqf, qc, nqc, cs, eta, T, p, F, dF, p_acc, F_acc, fixed,
+def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed,
                 pfix, pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats,
                 supply_out, out):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
@@ -57,8 +57,9 @@ def thrust_step(kin, prm, rc, rf, qf, nqf, qc, nqc, cs, eta, T, p, F, dF, p_acc,
             out[OUT_STATUS] = -1.0
             return
     dphi = prm[20]
-    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qf, nqf,
-                               qc, nqc, eta, g1, c1, g2, c2, a_st, h, hdot)
+    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qa, nqa,
+                               qb, nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h,
+                               hdot)
     n1, n2 = p.shape
     for i in range(n1):
         if prm[18] == 0.0:

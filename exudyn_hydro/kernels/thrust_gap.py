@@ -33,10 +33,19 @@ The Couette velocity is relative to the carrier because the grid (and the profil
 to it; the centrifugal flow uses the absolute surface speeds, as eq. (9). Coriolis terms of
 a rotating carrier frame are neglected (thin film, as the paper).
 
+Supply regions (cells held at supply pressure) start at their cell faces, not at their
+centres: an i-face between a fed and a free cell integrates only over the free half
+interval, and the radial conductance of a face between a fed and a free cell uses the
+distance from the face to the free centre (``gmul2``, 2 for a uniform grid). The fed area
+then carries the supply pressure over its whole extent, as a groove or pocket does.
+
 Quadrature arrays (built once by the film class, see films.thrust):
-    qf (n1, nq, 4): for the interval of i-face i: weight (rad), h_p (m), cos, sin at each node;
-    nqf (n1,) int64: number of used nodes; qc, nqc the same for the cell interval
-    [phi_i, phi_{i+1}]. Radii: rc (n2,) cell centres, rf (n2 + 1,) faces (m).
+    qa, qb (n1, nq, 4): for the half intervals of i-face i, from the centre of cell i-1 to the
+    face and from the face to the centre of cell i: weight (rad), h_p (m), cos, sin at each
+    node; nqa, nqb (n1,) int64: numbers of used nodes; qc, nqc the same for cell i itself
+    (face i to face i+1). Each interval is split at the profile's steps and kinks. fmode (n1, n2) int64: 0 both half intervals of
+    i-face (i, j), 1 only qb (cell i-1 is fed), 2 only qa (cell i is fed).
+    Radii: rc (n2,) cell centres, rf (n2 + 1,) faces (m).
 
 Kinematics vector ``kin`` (SI):
     0 z, 1 tilt_x, 2 tilt_y, 3 vz, 4 wx, 5 wy, 6 omega_runner, 7 omega_carrier
@@ -55,8 +64,8 @@ def node_gap(hp, c, s, r, kin):
 
 
 @jit
-def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qf, nqf, qc, nqc, eta,
-                        g1, c1, g2, c2, a_st, h, hdot):
+def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qa, nqa, qb, nqb, qc,
+                        nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h, hdot):
     """Fill the face coefficients of reynolds.py for a thrust film (see module docstring).
 
     eta (n1, n2) cell viscosity (Pa s). Returns the smallest geometric gap (m) at the
@@ -89,7 +98,7 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qf, nqf, q
             else:
                 e = 0.5 * (eta[i, jf] + eta[i, jf - 1])
                 drf = rc[jf] - rc[jf - 1]
-            g2[i, jf] = rho * r * i3 / (12.0 * e * drf)
+            g2[i, jf] = gmul2[i, jf] * rho * r * i3 / (12.0 * e * drf)
             c2[i, jf] = rho * rho * i3 * cf * r * r / e
             if jf == n2:
                 continue
@@ -112,12 +121,21 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qf, nqf, q
             # i-face: exact 1-D integrals between the centres i-1 and i
             i3 = 0.0
             i2 = 0.0
-            for q in range(nqf[i]):
-                hn = node_gap(qf[i, q, 1], qf[i, q, 2], qf[i, q, 3], r, kin)
-                hn = hn if hn > h_floor else h_floor
-                v = 1.0 / (hn * hn)
-                i2 += qf[i, q, 0] * v
-                i3 += qf[i, q, 0] * v / hn
+            mode = fmode[i, j]
+            if mode != 1:
+                for q in range(nqa[i]):
+                    hn = node_gap(qa[i, q, 1], qa[i, q, 2], qa[i, q, 3], r, kin)
+                    hn = hn if hn > h_floor else h_floor
+                    v = 1.0 / (hn * hn)
+                    i2 += qa[i, q, 0] * v
+                    i3 += qa[i, q, 0] * v / hn
+            if mode != 2:
+                for q in range(nqb[i]):
+                    hn = node_gap(qb[i, q, 1], qb[i, q, 2], qb[i, q, 3], r, kin)
+                    hn = hn if hn > h_floor else h_floor
+                    v = 1.0 / (hn * hn)
+                    i2 += qb[i, q, 0] * v
+                    i3 += qb[i, q, 0] * v / hn
             e = 0.5 * (eta[i, j] + eta[im, j])
             g1[i, j] = rho * math.log(rf[j + 1] / rf[j]) / (12.0 * e * i3)
             c1[i, j] = rho * 0.5 * om * r * dr * i2 / i3
