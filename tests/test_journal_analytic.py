@@ -529,6 +529,39 @@ def test_short_squeeze_film_damper(short_films, cav, eps):
         assert r.force[1] == pytest.approx(ft, rel=0.02)
 
 
+@pytest.mark.parametrize("cav", ("half-sommerfeld", "none"))
+def test_surface_speeds_and_half_frequency_whirl(short_films, cav):
+    """Which velocities generate pressure: the Reynolds source is S = (U/2) dh/dx + dh/dt
+    with U = R (omega_journal + omega_bore).
+
+    (a) Bore turning at omega, journal at rest: U is the same as for the journal turning,
+        so the load is Ocvirk's (2 %, as in the short-bearing test) and equal to the
+        journal-turning load up to solver tolerance (1e-6).
+    (b) Counter-rotation omega_bore = -omega_journal: U = 0, no wedge action, no load.
+    (c) Half-frequency whirl: journal turning at omega while its centre whirls at
+        Omega = omega/2 (vy = eps c omega/2): S = (omega/2) eps c sin(theta)
+        - eps c Omega sin(theta) = 0, the classical reason for oil whirl at half speed. In
+        the discrete problem the Couette face-flux difference carries sin(dtheta/2)/(dtheta/2)
+        against the exact cell-centre squeeze rate, a mismatch dtheta^2/24 ~ 6e-6 on
+        512 cells: |F| < 1e-4 of the rotation-only load.
+    """
+    eps = 0.5
+    L = 2 * R * SHORT_LD
+    f = short_films[cav]
+    m = 2.0 if cav == "none" else 1.0
+    fr, ft = ocvirk_pi_film(eps, L)
+    rj = solve(f, ex=eps * C, omega_journal=OMEGA)
+    rb = solve(f, ex=eps * C, omega_bore=OMEGA)
+    assert rb.force[1] == pytest.approx(m * ft, rel=0.02)
+    if cav != "none":
+        assert rb.force[0] == pytest.approx(fr, rel=0.02)
+    assert np.linalg.norm(rb.force - rj.force) < 1e-6 * np.linalg.norm(rj.force)
+    r0 = solve(f, ex=eps * C, omega_journal=OMEGA, omega_bore=-OMEGA)
+    assert np.linalg.norm(r0.force) < 1e-6 * np.linalg.norm(rj.force)
+    rw = solve(f, ex=eps * C, vy=eps * C * OMEGA / 2, omega_journal=OMEGA)
+    assert np.linalg.norm(rw.force) < 1e-4 * np.linalg.norm(rj.force)
+
+
 # ====================================================================== 4. grid order
 @pytest.mark.parametrize("cav", ("none", "half-sommerfeld"))
 def test_grid_convergence_order(cav):
