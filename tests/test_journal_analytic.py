@@ -574,7 +574,6 @@ def test_grid_convergence_order(cav):
     The half-Sommerfeld clipping leaves a kink at the rupture line that the midpoint sum
     still integrates to second order.
     """
-    L = 2 * R
     grids = [(32, 8), (64, 16), (128, 32), (256, 64)]
     F = []
     for n1, n2 in grids:
