@@ -29,11 +29,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .kernels.two_phase import fraction as _fraction_kernel
-
-
-def _check_positive(name, value, unit):
-    if not (np.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a finite number > 0 {unit}, got {value!r}")
+from ._checks import check_positive as _check_positive
 
 
 @dataclass(frozen=True)

@@ -18,21 +18,8 @@ from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import journal_film as K
 from ..kernels.journal_film import journal_step
 from .supply import FeedHole, AxialGroove, CircumferentialGroove
-
-
-class FilmConvergenceError(RuntimeError):
-    """A film solve that did not reach its tolerance; carries the residual."""
-
-    def __init__(self, message, update, residual, iterations):
-        super().__init__(message)
-        self.update = update
-        self.residual = residual
-        self.iterations = iterations
-
-
-def _positive(name, v, unit):
-    if not (isinstance(v, (int, float, np.floating, np.integer)) and np.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be a finite number > 0 {unit}, got {v!r}")
+from ._base import FilmHistory, FilmConvergenceError
+from .._checks import check_positive as _positive
 
 
 @dataclass(frozen=True)
@@ -132,7 +119,7 @@ _KIN_NAMES = ("ex", "ey", "phi_x", "phi_y", "vx", "vy", "wx", "wy",
               "omega_journal", "omega_bore", "phi_bore")
 
 
-class JournalFilm:
+class JournalFilm(FilmHistory):
     """A journal film solved online: warm-started solves, history advanced only by commit().
 
     Parameters
@@ -165,6 +152,14 @@ class JournalFilm:
         A solve that misses its tolerance raises FilmConvergenceError, or only flags it
         in the result (``converged`` False).
     """
+
+    KIN_NAMES = _KIN_NAMES
+    _OUT_STATUS, _OUT_ITER = K.OUT_STATUS, K.OUT_ITER
+    _OUT_UPDATE, _OUT_RESIDUAL = K.OUT_UPDATE, K.OUT_RESIDUAL
+    _KIND = "journal film"
+
+    def _grid_label(self):
+        return f"{self.n_circ}x{self.n_axial}"
 
     def __init__(self, geometry, lubricant=DEFAULT_OIL, n_circ=64, n_axial=16,
                  cavitation="two-phase", supply=(), edges=("open", "open"), p_ambient=1e5,
@@ -248,31 +243,9 @@ class JournalFilm:
         self._set_two_phase()
 
         # fields: trial (p, F) and accepted (p_acc, F_acc)
-        shape = (n1, n2)
-        self._p = np.empty(shape)
-        self._F = np.ones(shape)
-        self._dF = np.zeros(shape)
-        self._p_acc = np.full(shape, self.p_ambient)
-        self._p_acc[self._fixed >= 0] = self._pfix[self._fixed >= 0]
-        self._F_acc = np.ones(shape)
-        if self.model == C.Cavitation.TWO_PHASE:
-            self._F_acc[:] = lubricant.fraction(self._p_acc, self._T)
-        self._g1 = np.zeros(shape)
-        self._c1 = np.zeros(shape)
-        self._g2 = np.zeros((n1, n2 + 1))
-        self._c2 = np.zeros((n1, n2 + 1))
-        self._a = np.zeros(shape)
-        self._h = np.zeros(shape)
-        self._hdot = np.zeros(shape)
-        self._mask = np.zeros(shape, dtype=np.int64)
-        self._w1 = np.zeros((8, n1))
-        self._w2 = np.zeros((8, n2))
-        self._stats = np.zeros(4)
-        self._supply_out = np.zeros(max(len(self.supply), 1))
-        self.out = np.zeros(K.OUT_SIZE)   #: raw output vector of the last solve (see kernels.journal_film)
-        self._kin = np.zeros(11)
+        self._allocate_workspace(n1, n2, len(self.supply), K.OUT_SIZE)
         self.set_temperature(T0)
-        self._solved = False
+        self.reset()
 
     # ------------------------------------------------------------------ configuration
     def _set_two_phase(self):
@@ -343,56 +316,10 @@ class JournalFilm:
                      self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                      self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out,
                      self._open[0], self._open[1])
-        self._solved = True
-        status = self.out[K.OUT_STATUS]
-        if status < 0:
-            bad = [n for n, v in zip(_KIN_NAMES, kin) if not np.isfinite(v)]
-            raise ValueError(f"kinematics {bad} must be finite")
-        if status == 0 and self.on_fail == "raise":
-            raise FilmConvergenceError(
-                f"journal film ({self.cavitation}, {self.n_circ}x{self.n_axial}) did not "
-                f"converge in {int(self.out[K.OUT_ITER])} iterations: relative update "
-                f"{self.out[K.OUT_UPDATE]:.3e} > tol {self._prm[11]:.1e}, residual "
-                f"{self.out[K.OUT_RESIDUAL]:.3e}",
-                self.out[K.OUT_UPDATE], self.out[K.OUT_RESIDUAL], int(self.out[K.OUT_ITER]))
+        self._check_status(kin)
         return self.out
 
-    def commit(self):
-        """Accept the last solve as the new history state (call at accepted time steps)."""
-        if not self._solved:
-            raise RuntimeError("commit() before any solve")
-        self._p_acc[:] = self._p
-        self._F_acc[:] = self._F
-
-    def reset(self):
-        """Forget the history: ambient pressure, full film."""
-        self._p_acc[:] = self.p_ambient
-        self._p_acc[self._fixed >= 0] = self._pfix[self._fixed >= 0]
-        self._F_acc[:] = 1.0
-        if self.model == C.Cavitation.TWO_PHASE:
-            self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
-
-    # state for checkpoints
-    def get_state(self):
-        """Copy of the committed film state (pressure, fraction, temperature)."""
-        return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
-                "temperature": self._T.copy()}
-
-    def set_state(self, state):
-        self._p_acc[:] = state["pressure"]
-        self._F_acc[:] = state["fraction"]
-        self.set_temperature(state["temperature"])
-
     # ------------------------------------------------------------------ results
-    @property
-    def pressure(self):
-        """Absolute pressure field of the last solve (Pa), (n_circ, n_axial)."""
-        return self._p
-
-    @property
-    def fraction(self):
-        return self._F
-
     def result(self):
         """JournalResult of the last solve (copies the fields)."""
         o = self.out

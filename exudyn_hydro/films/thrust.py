@@ -27,7 +27,8 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step
-from .journal import FilmConvergenceError
+from ._base import FilmHistory, FilmConvergenceError
+from .._checks import check_number as _finite
 
 TWO_PI = 2.0 * math.pi
 #: Relative tolerance of the segment-angle sum check (rounding of degree -> rad conversions).
@@ -37,15 +38,6 @@ ANGLE_SUM_RTOL = 1e-9
 #: integrate h^-3 over a cell-sized piece of a taper to < 1e-6 relative.
 GAUSS_POINTS = 2
 _GX, _GW = np.polynomial.legendre.leggauss(GAUSS_POINTS)
-
-
-def _finite(name, v, unit, lo=None, strict=False):
-    ok = isinstance(v, (int, float, np.floating, np.integer)) and np.isfinite(v)
-    if ok and lo is not None:
-        ok = v > lo if strict else v >= lo
-    if not ok:
-        rel = "" if lo is None else (f" > {lo}" if strict else f" >= {lo}")
-        raise ValueError(f"{name} must be a finite number{rel} {unit}, got {v!r}")
 
 
 @dataclass(frozen=True)
@@ -239,7 +231,7 @@ def _quadrature(a, b, geo, phi0):
     return q, cnt
 
 
-class ThrustFilm:
+class ThrustFilm(FilmHistory):
     """A thrust film solved online: warm-started solves, history advanced only by commit().
 
     Parameters
@@ -273,6 +265,14 @@ class ThrustFilm:
     tol, max_iter, h_floor, on_fail
         As for JournalFilm; the floor defaults to 1e-3 * clearance.
     """
+
+    KIN_NAMES = KIN_NAMES
+    _OUT_STATUS, _OUT_ITER = K.OUT_STATUS, K.OUT_ITER
+    _OUT_UPDATE, _OUT_RESIDUAL = K.OUT_UPDATE, K.OUT_RESIDUAL
+    _KIND = "thrust film"
+
+    def _grid_label(self):
+        return f"{self.n_phi}x{self.n_r}"
 
     def __init__(self, geometry, lubricant=DEFAULT_OIL, clearance=20e-6, n_phi=24, n_r=8,
                  cavitation="two-phase", periodic_segment=False, supply_pressure=0.0,
@@ -389,27 +389,9 @@ class ThrustFilm:
         p[14] = p[15] = fb
         self._prm = p
 
-        self._p = np.empty(shape)
-        self._F = np.ones(shape)
-        self._dF = np.zeros(shape)
-        self._p_acc = np.empty(shape)
-        self._F_acc = np.ones(shape)
-        self._g1 = np.zeros(shape)
-        self._c1 = np.zeros(shape)
-        self._g2 = np.zeros((n1, n2 + 1))
-        self._c2 = np.zeros((n1, n2 + 1))
-        self._a = np.zeros(shape)
-        self._h = np.zeros(shape)
-        self._hdot = np.zeros(shape)
-        self._mask = np.zeros(shape, dtype=np.int64)
-        self._w1 = np.zeros((8, n1))
-        self._w2 = np.zeros((8, n2))
-        self._stats = np.zeros(4)
-        self._supply_out = np.zeros(max(self.n_feeds, 1))
-        self.out = np.zeros(K.OUT_SIZE)   #: raw output vector of the last solve (kernels.thrust_film)
+        self._allocate_workspace(n1, n2, self.n_feeds, K.OUT_SIZE)
         self.set_temperature(T0)
         self.reset()
-        self._solved = False
 
     # ------------------------------------------------------------------ configuration
     def set_temperature(self, T):
@@ -461,56 +443,10 @@ class ThrustFilm:
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                     self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                     self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out)
-        self._solved = True
-        status = self.out[K.OUT_STATUS]
-        if status < 0:
-            bad = [n for n, v in zip(KIN_NAMES, kin) if not np.isfinite(v)]
-            raise ValueError(f"kinematics {bad} must be finite")
-        if status == 0 and self.on_fail == "raise":
-            raise FilmConvergenceError(
-                f"thrust film ({self.cavitation}, {self.n_phi}x{self.n_r}) did not converge in "
-                f"{int(self.out[K.OUT_ITER])} iterations: relative update "
-                f"{self.out[K.OUT_UPDATE]:.3e} > tol {self._prm[11]:.1e}, residual "
-                f"{self.out[K.OUT_RESIDUAL]:.3e}",
-                self.out[K.OUT_UPDATE], self.out[K.OUT_RESIDUAL], int(self.out[K.OUT_ITER]))
+        self._check_status(kin)
         return self.out
 
-    def commit(self):
-        """Accept the last solve as the new history state (call at accepted time steps)."""
-        if not self._solved:
-            raise RuntimeError("commit() before any solve")
-        self._p_acc[:] = self._p
-        self._F_acc[:] = self._F
-
-    def reset(self):
-        """Forget the history: ambient pressure (supply pressure in feeds), full film."""
-        self._p_acc[:] = self.p_ambient
-        fed = self._fixed >= 0
-        self._p_acc[fed] = self._pfix[fed]
-        self._F_acc[:] = 1.0
-        if self.model == C.Cavitation.TWO_PHASE:
-            self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
-
-    def get_state(self):
-        """Copy of the committed film state (pressure, fraction, temperature)."""
-        return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
-                "temperature": self._T.copy()}
-
-    def set_state(self, state):
-        self._p_acc[:] = state["pressure"]
-        self._F_acc[:] = state["fraction"]
-        self.set_temperature(state["temperature"])
-
     # ------------------------------------------------------------------ results
-    @property
-    def pressure(self):
-        """Absolute pressure field of the last solve (Pa), (n_phi, n_r)."""
-        return self._p
-
-    @property
-    def fraction(self):
-        return self._F
-
     def result(self):
         """ThrustResult of the last solve (copies the fields)."""
         o = self.out

@@ -6,10 +6,7 @@ function of the kinematics. Nothing here allocates. The equation is eq. (9) / (2
 finite-volume form of reynolds.py with the polar coefficients of thrust_gap.py.
 
 Parameter vector ``prm``:
-    0 rho (kg/m^3), 1 p_amb (Pa), 2 p_cav (Pa), 3 r0, 4 alpha_B, 5 p0 (Pa), 6 T0 (K),
-    7 model code, 8 omega full film, 9 omega two-phase, 10 omega point sweeps,
-    11 tol, 12 max_iter, 13 1/dt (1/s, 0 for steady), 14 F at the inner edge, 15 F at the
-    outer edge, 16 centrifugal term on (1) / off (0), 17 h_floor (m), 18 inner edge open,
+    0-15 as in film_solve.py (j = 0 is the inner edge, j = n2 the outer), 16 centrifugal term on (1) / off (0), 17 h_floor (m), 18 inner edge open,
     19 outer edge open, 20 dphi (rad), 21 scale (segments per modelled domain)
 """
 import math
@@ -17,9 +14,8 @@ import math
 from .._jit import jit
 from .thrust_gap import thrust_coefficients
 from .thrust_loads import thrust_loads
-from .reynolds import (solve_smooth, update_fraction_field, mass_flows, MODEL_HALF_SOMMERFELD,
-                       MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
-from .complementarity import solve_complementarity
+from .reynolds import MODEL_HALF_SOMMERFELD
+from .film_solve import solve_film
 
 PRM_SIZE = 22
 
@@ -60,47 +56,14 @@ def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, e
     hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qa, nqa,
                                qb, nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h,
                                hdot)
-    n1, n2 = p.shape
-    for i in range(n1):
-        if prm[18] == 0.0:
-            g2[i, 0] = 0.0
-            c2[i, 0] = 0.0
-        if prm[19] == 0.0:
-            g2[i, n2] = 0.0
-            c2[i, n2] = 0.0
-    for i in range(n1):
-        for j in range(n2):
-            if fixed[i, j] >= 0:
-                p[i, j] = pfix[i, j]
-            else:
-                p[i, j] = p_acc[i, j]
-            F[i, j] = F_acc[i, j]
-            dF[i, j] = 0.0
+    flows = w1[0, :4]
+    solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
+               pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out,
+               flows)
     model = int(prm[7])
-    inv_dt = prm[13]
-    tol = prm[11]
-    max_iter = int(prm[12])
-    Fb_lo = prm[14]
-    Fb_hi = prm[15]
-    if model == MODEL_TWO_PHASE:
-        update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
-        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                     F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6], prm[9],
-                     tol, max_iter, w1, w2, stats)
-    elif model == MODEL_REYNOLDS or model == MODEL_JFO:
-        solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                              hdot, F_acc, inv_dt, fixed, mask, prm[2], model == MODEL_JFO,
-                              prm[10], prm[8], tol, max_iter, T, w1, w2, stats)
-    else:
-        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                     F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
-                     max_iter, w1, w2, stats)
     scale = prm[21]
     thrust_loads(p, F, h, eta, kin, rc, rf, cs, dphi, prm[1], prm[2],
                  model == MODEL_HALF_SOMMERFELD, scale, out)
-    flows = w1[0, :4]
-    mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, supply_out, flows)
     for k in range(supply_out.shape[0]):
         supply_out[k] *= scale
     out[OUT_FLOW_IN] = flows[0] * scale

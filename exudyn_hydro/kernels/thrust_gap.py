@@ -64,6 +64,20 @@ def node_gap(hp, c, s, r, kin):
 
 
 @jit
+def _inverse_gap_moments(quad, n, i, r, kin, h_floor):
+    """Quadrature sums of h^-2 and h^-3 (rad m^-2, rad m^-3) over the rule quad[i, :n]."""
+    i2 = 0.0
+    i3 = 0.0
+    for q in range(n):
+        hn = node_gap(quad[i, q, 1], quad[i, q, 2], quad[i, q, 3], r, kin)
+        hn = hn if hn > h_floor else h_floor
+        v = 1.0 / (hn * hn)
+        i2 += quad[i, q, 0] * v
+        i3 += quad[i, q, 0] * v / hn
+    return i2, i3
+
+
+@jit
 def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qa, nqa, qb, nqb, qc,
                         nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h, hdot):
     """Fill the face coefficients of reynolds.py for a thrust film (see module docstring).
@@ -123,19 +137,13 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qa, nqa, q
             i2 = 0.0
             mode = fmode[i, j]
             if mode != 1:
-                for q in range(nqa[i]):
-                    hn = node_gap(qa[i, q, 1], qa[i, q, 2], qa[i, q, 3], r, kin)
-                    hn = hn if hn > h_floor else h_floor
-                    v = 1.0 / (hn * hn)
-                    i2 += qa[i, q, 0] * v
-                    i3 += qa[i, q, 0] * v / hn
+                a2, a3 = _inverse_gap_moments(qa, nqa[i], i, r, kin, h_floor)
+                i2 += a2
+                i3 += a3
             if mode != 2:
-                for q in range(nqb[i]):
-                    hn = node_gap(qb[i, q, 1], qb[i, q, 2], qb[i, q, 3], r, kin)
-                    hn = hn if hn > h_floor else h_floor
-                    v = 1.0 / (hn * hn)
-                    i2 += qb[i, q, 0] * v
-                    i3 += qb[i, q, 0] * v / hn
+                a2, a3 = _inverse_gap_moments(qb, nqb[i], i, r, kin, h_floor)
+                i2 += a2
+                i3 += a3
             e = 0.5 * (eta[i, j] + eta[im, j])
             g1[i, j] = rho * math.log(rf[j + 1] / rf[j]) / (12.0 * e * i3)
             c1[i, j] = rho * 0.5 * om * r * dr * i2 / i3

@@ -1,0 +1,106 @@
+"""History handling shared by every film solver: status checks, commit, reset, state."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import constants as C
+
+
+class FilmConvergenceError(RuntimeError):
+    """A film solve that did not reach its tolerance; carries the residual."""
+
+    def __init__(self, message, update, residual, iterations):
+        super().__init__(message)
+        self.update = update
+        self.residual = residual
+        self.iterations = iterations
+
+
+class FilmHistory:
+    """Mixin for film solvers: trial field (p, F) vs accepted field (p_acc, F_acc).
+
+    A subclass sets the arrays ``_p, _F, _p_acc, _F_acc, _fixed, _pfix, _T, _prm``, the raw
+    output vector ``out``, ``p_ambient, model, lubricant, cavitation, on_fail``, implements
+    ``set_temperature`` and ``_grid_label``, and names its kinematics in ``KIN_NAMES`` and
+    its output indices in ``_OUT_STATUS, _OUT_ITER, _OUT_UPDATE, _OUT_RESIDUAL``.
+    """
+
+    KIN_NAMES = ()
+    _OUT_STATUS = _OUT_ITER = _OUT_UPDATE = _OUT_RESIDUAL = 0
+    _KIND = "film"
+
+    def _allocate_workspace(self, n1, n2, n_supply, out_size):
+        """Preallocate fields, face coefficients and scratch of an (n1, n2) film once."""
+        shape = (n1, n2)
+        self._p = np.empty(shape)
+        self._F = np.ones(shape)
+        self._dF = np.zeros(shape)
+        self._p_acc = np.full(shape, float(self.p_ambient))
+        self._F_acc = np.ones(shape)
+        self._g1 = np.zeros(shape)
+        self._c1 = np.zeros(shape)
+        self._g2 = np.zeros((n1, n2 + 1))
+        self._c2 = np.zeros((n1, n2 + 1))
+        self._a = np.zeros(shape)
+        self._h = np.zeros(shape)
+        self._hdot = np.zeros(shape)
+        self._mask = np.zeros(shape, dtype=np.int64)
+        self._w1 = np.zeros((8, n1))
+        self._w2 = np.zeros((8, n2))
+        self._stats = np.zeros(4)
+        self._supply_out = np.zeros(max(n_supply, 1))
+        self.out = np.zeros(out_size)   #: raw output vector of the last solve
+        self._solved = False
+
+    def _check_status(self, kin):
+        """Turn the kernel's status into a ValueError / FilmConvergenceError."""
+        self._solved = True
+        o = self.out
+        status = o[self._OUT_STATUS]
+        if status < 0:
+            bad = [n for n, v in zip(self.KIN_NAMES, kin) if not np.isfinite(v)]
+            raise ValueError(f"kinematics {bad} must be finite")
+        if status == 0 and self.on_fail == "raise":
+            raise FilmConvergenceError(
+                f"{self._KIND} ({self.cavitation}, {self._grid_label()}) did not converge in "
+                f"{int(o[self._OUT_ITER])} iterations: relative update "
+                f"{o[self._OUT_UPDATE]:.3e} > tol {self._prm[11]:.1e}, residual "
+                f"{o[self._OUT_RESIDUAL]:.3e}",
+                o[self._OUT_UPDATE], o[self._OUT_RESIDUAL], int(o[self._OUT_ITER]))
+
+    def commit(self):
+        """Accept the last solve as the new history state (call at accepted time steps)."""
+        if not getattr(self, "_solved", False):
+            raise RuntimeError("commit() before any solve")
+        self._p_acc[:] = self._p
+        self._F_acc[:] = self._F
+
+    def reset(self):
+        """Forget the history: ambient pressure (supply pressure in feeds), full film."""
+        self._p_acc[:] = self.p_ambient
+        fed = self._fixed >= 0
+        self._p_acc[fed] = self._pfix[fed]
+        self._F_acc[:] = 1.0
+        if self.model == C.Cavitation.TWO_PHASE:
+            self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
+
+    def get_state(self):
+        """Copy of the committed film state (pressure, fraction, temperature)."""
+        return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
+                "temperature": self._T.copy()}
+
+    def set_state(self, state):
+        """Restore a state returned by ``get_state`` (checkpoint / resume)."""
+        self._p_acc[:] = state["pressure"]
+        self._F_acc[:] = state["fraction"]
+        self.set_temperature(state["temperature"])
+
+    @property
+    def pressure(self):
+        """Absolute pressure field of the last solve (Pa)."""
+        return self._p
+
+    @property
+    def fraction(self):
+        """Lubricant fraction field of the last solve (-)."""
+        return self._F

@@ -1,0 +1,64 @@
+"""Solve a film whose face coefficients are assembled: the step shared by every film type.
+
+Seals the closed edges, warm-starts the trial field (p, F) from the accepted one
+(p_acc, F_acc) with supply cells at their pressure, dispatches on the cavitation model
+(two-phase line-Newton, Swift-Stieber / JFO complementarity, or full film) and computes the
+mass flows. Journal and thrust films differ only in how they assemble the coefficients
+and integrate the loads, so they call this between the two.
+
+Common part of the parameter vector ``prm`` (film kernels append their own entries):
+    0 rho (kg/m^3), 1 p_amb (Pa), 2 p_cav (Pa), 3 r0, 4 alpha_B, 5 p0 (Pa), 6 T0 (K),
+    7 model code, 8 omega full film, 9 omega two-phase, 10 omega point sweeps,
+    11 tol, 12 max_iter, 13 1/dt (1/s, 0 for steady), 14 F at the j=0 edge, 15 F at j=n2
+"""
+from .._jit import jit
+from .reynolds import (solve_smooth, update_fraction_field, mass_flows, MODEL_REYNOLDS,
+                       MODEL_TWO_PHASE, MODEL_JFO)
+from .complementarity import solve_complementarity
+
+
+@jit
+def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
+               g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows):
+    """Warm start, solve and balance one film in place.
+
+    stats <- (iterations, relative update, residual, converged); flows <- (outflow at
+    j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
+    flow fed by supply feature k (kg/s).
+    """
+    n1, n2 = p.shape
+    for i in range(n1):
+        if not open_lo:
+            g2[i, 0] = 0.0
+            c2[i, 0] = 0.0
+        if not open_hi:
+            g2[i, n2] = 0.0
+            c2[i, n2] = 0.0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                p[i, j] = pfix[i, j]
+            else:
+                p[i, j] = p_acc[i, j]
+            F[i, j] = F_acc[i, j]
+            dF[i, j] = 0.0
+    model = int(prm[7])
+    inv_dt = prm[13]
+    tol = prm[11]
+    max_iter = int(prm[12])
+    Fb_lo = prm[14]
+    Fb_hi = prm[15]
+    if model == MODEL_TWO_PHASE:
+        update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
+        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                     F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6], prm[9],
+                     tol, max_iter, w1, w2, stats)
+    elif model == MODEL_REYNOLDS or model == MODEL_JFO:
+        solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                              hdot, F_acc, inv_dt, fixed, mask, prm[2], model == MODEL_JFO,
+                              prm[10], prm[8], tol, max_iter, T, w1, w2, stats)
+    else:
+        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                     F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
+                     max_iter, w1, w2, stats)
+    mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
+               inv_dt, fixed, supply_out, flows)
