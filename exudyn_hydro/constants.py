@@ -52,8 +52,9 @@ TOL_DEFAULT = 1e-9
 #: Iteration limit of the film solvers. A warm-started solve needs tens; a cold start on a
 #: 128x32 grid a few hundred.
 MAX_ITER_DEFAULT = 5000
-#: Over-relaxation of line sweeps for the full-film (linear) problem.
-OMEGA_FULL_FILM = 1.5
+#: Relaxation of line sweeps for the full-film (linear) problem. With the multigrid
+#: correction plain Gauss-Seidel (1.0) is best: 9-10 warm iterations on 64x16, 16-17 at 1.5.
+OMEGA_FULL_FILM = 1.0
 #: Over-relaxation of the non-linear two-phase line-Newton sweeps: the fraction F(p) has a
 #: kink at the saturation pressure; a full Newton line step (1.0) oscillates between the
 #: full-film and the degassed branch there, 0.7 converged in every case tried.

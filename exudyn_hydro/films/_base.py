@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import constants as C
+from ..kernels import multigrid as MG
 
 
 class FilmConvergenceError(RuntimeError):
@@ -50,6 +51,9 @@ class FilmHistory:
         self._stats = np.zeros(4)
         self._supply_out = np.zeros(max(n_supply, 1))
         self.out = np.zeros(out_size)   #: raw output vector of the last solve
+        plan = MG.plan_levels(n1, n2)
+        self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
+                    MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))))
         self._solved = False
 
     def _check_status(self, kin):

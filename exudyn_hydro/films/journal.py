@@ -315,7 +315,7 @@ class JournalFilm(FilmHistory):
                      self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                      self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                      self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out,
-                     self._open[0], self._open[1])
+                     self._open[0], self._open[1], *self._mg)
         self._check_status(kin)
         return self.out
 

@@ -25,10 +25,11 @@ The boundary faces j = 0 and j = n2 connect to the boundary pressures pb_lo[i], 
 through g2[:, 0] and g2[:, n2] (zero for a sealed edge); fluid entering through them has
 fraction Fb_lo / Fb_hi.
 
-The solver is a non-linear line Gauss-Seidel: one Newton step on every line of index i
-(a periodic tridiagonal system), then on every line of index j (tridiagonal), repeated until
-the largest pressure update is below tol times the pressure span. Upwinding puts the Couette
-coupling on the tridiagonal band, so each line step is an exact Newton step of that line.
+The smoother is a non-linear line Gauss-Seidel: one Newton step on every line of index i
+(a periodic tridiagonal system), then on every line of index j (tridiagonal). Upwinding puts
+the Couette coupling on the tridiagonal band, so each line step is an exact Newton step of
+that line. film_solve.solve_smooth alternates it with the multigrid correction of
+multigrid.py until the largest pressure update is below tol times the pressure span.
 """
 import numpy as np
 
@@ -262,33 +263,6 @@ def max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot
             if s > scale:
                 scale = s
     return rmax / scale
-
-
-@jit
-def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                 F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
-                 max_iter, w1, w2, stats):
-    """Iterate line sweeps to convergence (full-film or two-phase).
-
-    stats[0] <- iterations, stats[1] <- last relative pressure update,
-    stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
-    """
-    it = 0
-    rel = 1.0
-    floor = 1.0
-    while it < max_iter:
-        it += 1
-        d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                        hdot, F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
-                        omega, w1, w2)
-        rel = d / pressure_span(p, floor)
-        if rel < tol:
-            break
-    stats[0] = it
-    stats[1] = rel
-    stats[2] = max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                            hdot, F_old, inv_dt, fixed)
-    stats[3] = 1.0 if rel < tol else 0.0
 
 
 @jit

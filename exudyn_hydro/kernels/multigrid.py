@@ -1,0 +1,403 @@
+"""Aggregation multigrid correction for the Newton-linearised finite-volume balance.
+
+The line sweeps of reynolds.py damp errors that vary quickly across a line in a few
+iterations, but smooth errors only slowly (factor ~0.9 per sweep on 64x16). After each
+non-linear sweep this module removes the smooth part of the error of the linearised
+balance  J dp = -R  with a V-cycle on a hierarchy of coarser grids:
+
+* aggregates of 2 x 2 cells (or 2 x 1 / 1 x 2 where one index can no longer be halved),
+  piecewise-constant prolongation, and Galerkin coarse operators A_c = P^T J P, so that a
+  five-point stencil stays a five-point stencil (periodic in i, open in j);
+* cells held at a fixed pressure take no correction and belong to no aggregate;
+* one line-Gauss-Seidel sweep in each direction before and after the coarse correction,
+  several on the coarsest grid.
+
+Levels are stored in flat arrays with an offset per level (kernels allocate nothing):
+cell (i, j) of level l is entry off[l] + i * m2[l] + j, with m1[l] x m2[l] cells;
+r1[l], r2[l] (1 or 2) are the coarsening ratios from level l to l + 1.
+Stencil arrays D (diagonal), W (coupling to i-1), E (i+1), S (j-1), N (j+1); inactive
+coarse cells (no free fine cell) are identity rows (ACT = 0).
+"""
+import numpy as np
+
+from .._jit import jit
+from .tridiag import thomas, thomas_periodic
+from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, _apply_update
+
+
+#: Over-correction of the piecewise-constant prolongation. Aggregation coarse spaces
+#: under-represent smooth errors (a constant per aggregate cannot follow a slope), so the
+#: plain correction is too small; 1.6 halved the iterations on 64x16 journal films
+#: (1.0: 26, 1.3: 17, 1.6: 9-10, 1.9: 9-11 warm-started, full film).
+OVER = 1.6
+
+
+def plan_levels(n1, n2, min_cells=16):
+    """Level sizes, offsets and ratios for an (n1, n2) grid (Python, called once)."""
+    m1, m2, r1, r2 = [], [], [], []
+    a, b = n1, n2
+    while True:
+        ca = 2 if (a % 2 == 0 and a >= 8) else 1
+        cb = 2 if (b % 2 == 0 and b >= 4) else 1
+        if (ca == 1 and cb == 1) or a * b <= min_cells:
+            break
+        a //= ca
+        b //= cb
+        m1.append(a)
+        m2.append(b)
+        r1.append(ca)
+        r2.append(cb)
+    # level 0 of these arrays is the first COARSE grid; ratios are fine -> coarse
+    nl = len(m1)
+    off = np.zeros(nl + 1, dtype=np.int64)
+    for k in range(nl):
+        off[k + 1] = off[k] + m1[k] * m2[k]
+    ratio_next = np.ones((nl, 2), dtype=np.int64)
+    for k in range(nl - 1):
+        ratio_next[k, 0] = r1[k + 1]
+        ratio_next[k, 1] = r2[k + 1]
+    return dict(m1=np.array(m1, dtype=np.int64), m2=np.array(m2, dtype=np.int64), off=off,
+                first=np.array([r1[0] if nl else 1, r2[0] if nl else 1], dtype=np.int64),
+                ratio=ratio_next, size=int(off[-1]), nlevels=nl)
+
+
+def allocate(plan):
+    """Flat level arrays: (8, size) floats for D, W, E, S, N, B, X, ACT."""
+    return np.zeros((8, max(plan["size"], 1)))
+
+
+@jit
+def _line_sweeps(lv, m1, m2, off, A, wl, wm):
+    """One line-GS sweep over all i-lines then all j-lines of level lv (in place on X)."""
+    n1 = m1[lv]
+    n2 = m2[lv]
+    o = off[lv]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    B = A[5]
+    X = A[6]
+    lo = wl[0]
+    di = wl[1]
+    up = wl[2]
+    rhs = wl[3]
+    x = wl[4]
+    for j in range(n2):
+        for i in range(n1):
+            k = o + i * n2 + j
+            r = B[k]
+            if j > 0:
+                r -= S[k] * X[k - 1]
+            if j < n2 - 1:
+                r -= N[k] * X[k + 1]
+            lo[i] = W[k]
+            di[i] = D[k]
+            up[i] = E[k]
+            rhs[i] = r
+        if n1 >= 3:
+            thomas_periodic(n1, lo, di, up, rhs, x, wl[5], wl[6], wl[7])
+        else:
+            for i in range(n1):
+                x[i] = rhs[i] / di[i]
+        for i in range(n1):
+            X[o + i * n2 + j] = x[i]
+    lo = wm[0]
+    di = wm[1]
+    up = wm[2]
+    rhs = wm[3]
+    x = wm[4]
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            k = o + i * n2 + j
+            lo[j] = S[k] if j > 0 else 0.0
+            di[j] = D[k]
+            up[j] = N[k] if j < n2 - 1 else 0.0
+            rhs[j] = B[k] - W[k] * X[o + im * n2 + j] - E[k] * X[o + ip * n2 + j]
+        thomas(n2, lo, di, up, rhs, x, wm[5])
+        for j in range(n2):
+            X[o + i * n2 + j] = x[j]
+
+
+@jit
+def _residual_restrict(lv, m1, m2, off, ratio, A):
+    """B of level lv+1 <- aggregated residual B - A X of level lv; X of lv+1 <- 0."""
+    n1 = m1[lv]
+    n2 = m2[lv]
+    o = off[lv]
+    c2 = m2[lv + 1]
+    oc = off[lv + 1]
+    q1 = ratio[lv, 0]
+    q2 = ratio[lv, 1]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    B = A[5]
+    X = A[6]
+    for k in range(oc, off[lv + 2]):
+        B[k] = 0.0
+        X[k] = 0.0
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            k = o + i * n2 + j
+            r = B[k] - D[k] * X[k] - W[k] * X[o + im * n2 + j] - E[k] * X[o + ip * n2 + j]
+            if j > 0:
+                r -= S[k] * X[k - 1]
+            if j < n2 - 1:
+                r -= N[k] * X[k + 1]
+            B[oc + (i // q1) * c2 + j // q2] += r
+
+
+@jit
+def _galerkin(lv, m1, m2, off, ratio, A):
+    """Stencil of level lv+1 = P^T A P of level lv (piecewise-constant P)."""
+    n1 = m1[lv]
+    n2 = m2[lv]
+    o = off[lv]
+    c1 = m1[lv + 1]
+    c2 = m2[lv + 1]
+    oc = off[lv + 1]
+    q1 = ratio[lv, 0]
+    q2 = ratio[lv, 1]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    ACT = A[7]
+    for k in range(oc, off[lv + 2]):
+        D[k] = 0.0
+        W[k] = 0.0
+        E[k] = 0.0
+        S[k] = 0.0
+        N[k] = 0.0
+        ACT[k] = 0.0
+    for i in range(n1):
+        a1 = i // q1
+        am = (i - 1 if i > 0 else n1 - 1) // q1
+        ap = (i + 1 if i < n1 - 1 else 0) // q1
+        for j in range(n2):
+            k = o + i * n2 + j
+            if ACT[k] == 0.0:
+                continue
+            a2 = j // q2
+            kc = oc + a1 * c2 + a2
+            ACT[kc] = 1.0
+            d = D[k]
+            if am == a1:
+                d += W[k]
+            else:
+                W[kc] += W[k]
+            if ap == a1:
+                d += E[k]
+            else:
+                E[kc] += E[k]
+            if j > 0:
+                if (j - 1) // q2 == a2:
+                    d += S[k]
+                else:
+                    S[kc] += S[k]
+            if j < n2 - 1:
+                if (j + 1) // q2 == a2:
+                    d += N[k]
+                else:
+                    N[kc] += N[k]
+            D[kc] += d
+    for k in range(oc, off[lv + 2]):
+        if ACT[k] == 0.0 or D[k] <= 0.0:
+            D[k] = 1.0
+            W[k] = 0.0
+            E[k] = 0.0
+            S[k] = 0.0
+            N[k] = 0.0
+            ACT[k] = 0.0
+    # couplings into inactive cells carry no correction
+    for i in range(c1):
+        im = i - 1 if i > 0 else c1 - 1
+        ip = i + 1 if i < c1 - 1 else 0
+        for j in range(c2):
+            k = oc + i * c2 + j
+            if ACT[oc + im * c2 + j] == 0.0:
+                W[k] = 0.0
+            if ACT[oc + ip * c2 + j] == 0.0:
+                E[k] = 0.0
+            if j > 0 and ACT[k - 1] == 0.0:
+                S[k] = 0.0
+            if j < c2 - 1 and ACT[k + 1] == 0.0:
+                N[k] = 0.0
+
+
+@jit
+def _prolong(lv, m1, m2, off, ratio, A):
+    """X of level lv += X of level lv+1 (piecewise constant, active cells)."""
+    n1 = m1[lv]
+    n2 = m2[lv]
+    o = off[lv]
+    c2 = m2[lv + 1]
+    oc = off[lv + 1]
+    q1 = ratio[lv, 0]
+    q2 = ratio[lv, 1]
+    X = A[6]
+    ACT = A[7]
+    for i in range(n1):
+        for j in range(n2):
+            k = o + i * n2 + j
+            if ACT[k] != 0.0:
+                X[k] += OVER * X[oc + (i // q1) * c2 + j // q2]
+
+
+@jit
+def v_cycle(nl, m1, m2, off, ratio, A, wl, wm, coarse_sweeps):
+    """Approximately solve level 0 (A[5] right-hand side) into A[6], starting from 0."""
+    o = off[0]
+    for k in range(o, off[1]):
+        A[6, k] = 0.0
+    for lv in range(nl - 1):
+        _line_sweeps(lv, m1, m2, off, A, wl, wm)
+        _residual_restrict(lv, m1, m2, off, ratio, A)
+    for s in range(coarse_sweeps):
+        _line_sweeps(nl - 1, m1, m2, off, A, wl, wm)
+    for lv in range(nl - 2, -1, -1):
+        _prolong(lv, m1, m2, off, ratio, A)
+        _line_sweeps(lv, m1, m2, off, A, wl, wm)
+
+
+@jit
+def _takes_correction(fixed, F, i, j, two_phase):
+    """Cells the coarse correction acts on: free, and for two-phase fully filled.
+
+    In degassed cells (F < 1) the balance is carried by the upwinded Couette flux, which
+    the line sweeps resolve in one pass along the flow; a smooth coarse correction across
+    the saturation kink of F(p) only makes Newton cycle there (measured: stalls at 2e-2).
+    """
+    if fixed[i, j] >= 0:
+        return False
+    if two_phase and F[i, j] < 1.0:
+        return False
+    return True
+
+
+@jit
+def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                      F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
+                      nl, m1, m2, off, first, ratio, A, wl, wm):
+    """Aggregate the fine Jacobian and residual, V-cycle, add the correction to p.
+
+    Returns the largest |dp| applied (Pa). wl/wm: scratch (8, >= max coarse n1 / n2).
+    """
+    if nl == 0:
+        return 0.0
+    n1, n2 = p.shape
+    q1 = first[0]
+    q2 = first[1]
+    cm2 = m2[0]
+    o = off[0]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    B = A[5]
+    ACT = A[7]
+    for k in range(o, off[1]):
+        D[k] = 0.0
+        W[k] = 0.0
+        E[k] = 0.0
+        S[k] = 0.0
+        N[k] = 0.0
+        B[k] = 0.0
+        ACT[k] = 0.0
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        a1 = i // q1
+        am = im // q1
+        ap = ip // q1
+        for j in range(n2):
+            if not _takes_correction(fixed, F, i, j, two_phase):
+                continue
+            a2 = j // q2
+            kc = o + a1 * cm2 + a2
+            ACT[kc] = 1.0
+            B[kc] -= cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                   a_st, h, hdot, F_old, inv_dt)
+            d = _sum_conductance(i, j, g1, g2)
+            jw = -g1[i, j]
+            je = -g1[ip, j]
+            js = -g2[i, j]
+            jn = -g2[i, j + 1]
+            if two_phase:
+                d += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+                if c1[i, j] > 0.0:
+                    jw -= c1[i, j] * dF[im, j]
+                if c1[ip, j] < 0.0:
+                    je += c1[ip, j] * dF[ip, j]
+                if j > 0 and c2[i, j] > 0.0:
+                    js -= c2[i, j] * dF[i, j - 1]
+                if j < n2 - 1 and c2[i, j + 1] < 0.0:
+                    jn += c2[i, j + 1] * dF[i, j + 1]
+            if _takes_correction(fixed, F, im, j, two_phase):
+                if am == a1:
+                    d += jw
+                else:
+                    W[kc] += jw
+            if _takes_correction(fixed, F, ip, j, two_phase):
+                if ap == a1:
+                    d += je
+                else:
+                    E[kc] += je
+            if j > 0 and _takes_correction(fixed, F, i, j - 1, two_phase):
+                if (j - 1) // q2 == a2:
+                    d += js
+                else:
+                    S[kc] += js
+            if j < n2 - 1 and _takes_correction(fixed, F, i, j + 1, two_phase):
+                if (j + 1) // q2 == a2:
+                    d += jn
+                else:
+                    N[kc] += jn
+            D[kc] += d
+    c1n = m1[0]
+    for k in range(o, off[1]):
+        if ACT[k] == 0.0 or D[k] <= 0.0:
+            D[k] = 1.0
+            W[k] = 0.0
+            E[k] = 0.0
+            S[k] = 0.0
+            N[k] = 0.0
+            B[k] = 0.0
+            ACT[k] = 0.0
+    for i in range(c1n):
+        im = i - 1 if i > 0 else c1n - 1
+        ip = i + 1 if i < c1n - 1 else 0
+        for j in range(cm2):
+            k = o + i * cm2 + j
+            if ACT[o + im * cm2 + j] == 0.0:
+                W[k] = 0.0
+            if ACT[o + ip * cm2 + j] == 0.0:
+                E[k] = 0.0
+            if j > 0 and ACT[k - 1] == 0.0:
+                S[k] = 0.0
+            if j < cm2 - 1 and ACT[k + 1] == 0.0:
+                N[k] = 0.0
+    for lv in range(nl - 1):
+        _galerkin(lv, m1, m2, off, ratio, A)
+    v_cycle(nl, m1, m2, off, ratio, A, wl, wm, 4)
+    X = A[6]
+    big = 0.0
+    for i in range(n1):
+        for j in range(n2):
+            if ACT[o + (i // q1) * cm2 + j // q2] != 0.0 and _takes_correction(fixed, F, i, j,
+                                                                             two_phase):
+                dlt = OVER * X[o + (i // q1) * cm2 + j // q2]
+                c = _apply_update(p, F, dF, i, j, dlt, two_phase, T, r0, alpha_b, p0, T0)
+                if c > big:
+                    big = c
+    return big
