@@ -74,10 +74,12 @@ def point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
 @jit
 def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                           hdot, F_old, inv_dt, fixed, mask, p_cav, jfo, omega_point,
-                          omega_line, tol, max_iter, T, w1, w2, stats):
+                          omega_line, tol, max_iter, T, w1, w2, stats, Li, Si, Lj):
     """Iterate point + restricted line sweeps to convergence (Swift-Stieber or JFO).
 
-    mask: int scratch (n1, n2). stats as in reynolds.solve_smooth.
+    mask: int scratch (n1, n2). stats as in film_solve.solve_smooth. Li, Si, Lj: line
+    factor arrays of reynolds.factor_lines (typed scratch; the restricted set changes every
+    iteration, so the lines are assembled, not factored).
     """
     n1, n2 = p.shape
     it = 0
@@ -109,7 +111,8 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
                     nfree += 1
         if nfree > 0:
             sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                        F_old, inv_dt, mask, False, T, 0.0, 0.0, 1.0, 1.0, omega_line, w1, w2)
+                        F_old, inv_dt, mask, False, T, 0.0, 0.0, 1.0, 1.0, omega_line, w1, w2,
+                        Li, Si, Lj, False)
             for i in range(n1):
                 for j in range(n2):
                     if mask[i, j] < 0 and p[i, j] < p_cav:

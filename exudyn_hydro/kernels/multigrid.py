@@ -285,15 +285,11 @@ def _takes_correction(fixed, F, i, j, two_phase):
 
 
 @jit
-def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                      F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
-                      nl, m1, m2, off, first, ratio, A, wl, wm):
-    """Aggregate the fine Jacobian and residual, V-cycle, add the correction to p.
-
-    Returns the largest |dp| applied (Pa). wl/wm: scratch (8, >= max coarse n1 / n2).
-    """
+def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
+                 nl, m1, m2, off, first, ratio, A):
+    """Aggregate the fine Newton Jacobian into the coarse stencils of every level."""
     if nl == 0:
-        return 0.0
+        return
     n1, n2 = p.shape
     q1 = first[0]
     q2 = first[1]
@@ -304,7 +300,6 @@ def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st
     E = A[2]
     S = A[3]
     N = A[4]
-    B = A[5]
     ACT = A[7]
     for k in range(o, off[1]):
         D[k] = 0.0
@@ -312,7 +307,6 @@ def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st
         E[k] = 0.0
         S[k] = 0.0
         N[k] = 0.0
-        B[k] = 0.0
         ACT[k] = 0.0
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
@@ -326,8 +320,6 @@ def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st
             a2 = j // q2
             kc = o + a1 * cm2 + a2
             ACT[kc] = 1.0
-            B[kc] -= cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                                   a_st, h, hdot, F_old, inv_dt)
             d = _sum_conductance(i, j, g1, g2)
             jw = -g1[i, j]
             je = -g1[ip, j]
@@ -372,7 +364,6 @@ def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st
             E[k] = 0.0
             S[k] = 0.0
             N[k] = 0.0
-            B[k] = 0.0
             ACT[k] = 0.0
     for i in range(c1n):
         im = i - 1 if i > 0 else c1n - 1
@@ -389,6 +380,35 @@ def coarse_correction(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st
                 N[k] = 0.0
     for lv in range(nl - 1):
         _galerkin(lv, m1, m2, off, ratio, A)
+
+
+@jit
+def apply_coarse(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                 F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
+                 nl, m1, m2, off, first, ratio, A, wl, wm):
+    """Restrict the fine residual, V-cycle on the built hierarchy, add the correction.
+
+    Returns the largest |dp| applied (Pa).
+    """
+    if nl == 0:
+        return 0.0
+    n1, n2 = p.shape
+    q1 = first[0]
+    q2 = first[1]
+    cm2 = m2[0]
+    o = off[0]
+    B = A[5]
+    ACT = A[7]
+    for k in range(o, off[1]):
+        B[k] = 0.0
+    for i in range(n1):
+        a1 = i // q1
+        for j in range(n2):
+            kc = o + a1 * cm2 + j // q2
+            if ACT[kc] == 0.0 or not _takes_correction(fixed, F, i, j, two_phase):
+                continue
+            B[kc] -= cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                   a_st, h, hdot, F_old, inv_dt)
     v_cycle(nl, m1, m2, off, ratio, A, wl, wm, 4)
     X = A[6]
     big = 0.0

@@ -34,7 +34,8 @@ multigrid.py until the largest pressure update is below tol times the pressure s
 import numpy as np
 
 from .._jit import jit
-from .tridiag import thomas, thomas_periodic
+from .tridiag import (thomas, thomas_periodic, thomas_factor, thomas_apply, periodic_factor,
+                      periodic_apply)
 from .two_phase import fraction_and_slope
 
 MODEL_NONE = 0
@@ -129,10 +130,13 @@ def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
 
 @jit
 def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, w1, w2):
+                F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, w1, w2,
+                Li, Si, Lj, factored):
     """One line-Newton sweep over all i-lines then all j-lines; returns the largest |dp| (Pa).
 
-    w1: scratch (8, n1), w2: scratch (8, n2).
+    w1: scratch (8, n1), w2: scratch (8, n2). With ``factored`` the line matrices are the
+    full-film ones factored by factor_lines into Li, Si, Lj (only the right-hand sides are
+    built); otherwise they are assembled and solved here.
     """
     n1, n2 = p.shape
     big = 0.0
@@ -155,6 +159,8 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             ip = i + 1 if i < n1 - 1 else 0
             rhs[i] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
                                     a_st, h, hdot, F_old, inv_dt)
+            if factored:
+                continue
             dd = _sum_conductance(i, j, g1, g2)
             ll = -g1[i, j]
             uu = -g1[ip, j]
@@ -174,7 +180,10 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             up[i] = uu
         if nfree == 0:
             continue
-        thomas_periodic(n1, lo, di, up, rhs, x, w1[5], w1[6], w1[7])
+        if factored:
+            periodic_apply(n1, Li[0, j], Li[1, j], Li[2, j], Li[3, j], Si[j], rhs, x)
+        else:
+            thomas_periodic(n1, lo, di, up, rhs, x, w1[5], w1[6], w1[7])
         for i in range(n1):
             if fixed[i, j] < 0:
                 c = _apply_update(p, F, dF, i, j, omega * x[i], two_phase,
@@ -198,6 +207,8 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             nfree += 1
             rhs[j] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
                                     a_st, h, hdot, F_old, inv_dt)
+            if factored:
+                continue
             dd = _sum_conductance(i, j, g1, g2)
             ll = -g2[i, j] if j > 0 else 0.0
             uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
@@ -215,7 +226,10 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             up[j] = uu
         if nfree == 0:
             continue
-        thomas(n2, lo, di, up, rhs, x, w2[5])
+        if factored:
+            thomas_apply(n2, Lj[0, i], Lj[1, i], Lj[2, i], rhs, x)
+        else:
+            thomas(n2, lo, di, up, rhs, x, w2[5])
         for j in range(n2):
             if fixed[i, j] < 0:
                 c = _apply_update(p, F, dF, i, j, omega * x[j], two_phase,
@@ -223,6 +237,44 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
                 if c > big:
                     big = c
     return big
+
+
+@jit
+def factor_lines(g1, g2, fixed, Li, Si, Lj, w1):
+    """Factor the full-film line matrices of sweep_lines once per solve.
+
+    Li (4, n2, n1): lo, cp, 1/beta, z of every periodic i-line, Si (n2, 2) its
+    Sherman-Morrison scalars; Lj (3, n1, n2): lo, cp, 1/beta of every j-line.
+    Supply cells are identity rows.
+    """
+    n1, n2 = g1.shape
+    di = w1[1]
+    up = w1[2]
+    for j in range(n2):
+        lo = Li[0, j]
+        for i in range(n1):
+            ip = i + 1 if i < n1 - 1 else 0
+            if fixed[i, j] >= 0:
+                lo[i] = 0.0
+                di[i] = 1.0
+                up[i] = 0.0
+            else:
+                lo[i] = -g1[i, j]
+                di[i] = _sum_conductance(i, j, g1, g2)
+                up[i] = -g1[ip, j]
+        periodic_factor(n1, lo, di, up, Li[1, j], Li[2, j], Li[3, j], w1[5], Si[j])
+    for i in range(n1):
+        lo = Lj[0, i]
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                lo[j] = 0.0
+                di[j] = 1.0
+                up[j] = 0.0
+            else:
+                lo[j] = -g2[i, j] if j > 0 else 0.0
+                di[j] = _sum_conductance(i, j, g1, g2)
+                up[j] = -g2[i, j + 1] if j < n2 - 1 else 0.0
+        thomas_factor(n2, lo, di, up, Lj[1, i], Lj[2, i])
 
 
 @jit

@@ -45,3 +45,58 @@ def thomas_periodic(n, lo, di, up, rhs, x, cp, z, dmod):
     fact = (x[0] + alpha * x[n - 1] / gamma) / (1.0 + z[0] + alpha * z[n - 1] / gamma)
     for k in range(n):
         x[k] -= fact * z[k]
+
+
+@jit
+def thomas_factor(n, lo, di, up, cp, invb):
+    """Factor a tridiagonal matrix once: cp and 1/beta for repeated thomas_apply."""
+    beta = di[0]
+    invb[0] = 1.0 / beta
+    cp[0] = up[0] * invb[0]
+    for k in range(1, n):
+        beta = di[k] - lo[k] * cp[k - 1]
+        invb[k] = 1.0 / beta
+        cp[k] = up[k] * invb[k]
+
+
+@jit
+def thomas_apply(n, lo, cp, invb, rhs, x):
+    """Solve with a factorisation of thomas_factor (multiplications only)."""
+    x[0] = rhs[0] * invb[0]
+    for k in range(1, n):
+        x[k] = (rhs[k] - lo[k] * x[k - 1]) * invb[k]
+    for k in range(n - 2, -1, -1):
+        x[k] -= cp[k] * x[k + 1]
+
+
+@jit
+def periodic_factor(n, lo, di, up, cp, invb, z, dmod, scal):
+    """Factor a cyclic tridiagonal matrix once for periodic_apply.
+
+    Stores the modified Thomas factors (cp, invb), the Sherman-Morrison vector z and
+    scal = (lo[0] / gamma, 1 / (1 + z[0] + lo[0] z[n-1] / gamma)).
+    """
+    gamma = -di[0]
+    alpha = lo[0]
+    beta = up[n - 1]
+    for k in range(n):
+        dmod[k] = di[k]
+    dmod[0] = di[0] - gamma
+    dmod[n - 1] = di[n - 1] - alpha * beta / gamma
+    thomas_factor(n, lo, dmod, up, cp, invb)
+    for k in range(n):
+        z[k] = 0.0
+    z[0] = gamma
+    z[n - 1] = beta
+    thomas_apply(n, lo, cp, invb, z, z)
+    scal[0] = alpha / gamma
+    scal[1] = 1.0 / (1.0 + z[0] + scal[0] * z[n - 1])
+
+
+@jit
+def periodic_apply(n, lo, cp, invb, z, scal, rhs, x):
+    """Solve a cyclic tridiagonal system with the factors of periodic_factor."""
+    thomas_apply(n, lo, cp, invb, rhs, x)
+    fact = (x[0] + scal[0] * x[n - 1]) * scal[1]
+    for k in range(n):
+        x[k] -= fact * z[k]

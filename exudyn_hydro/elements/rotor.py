@@ -1,0 +1,447 @@
+"""Exudyn element for the linear Timoshenko rotor, linear bearings and the run helper.
+
+Representation (see ``../shared/EXUDYN_NOTES.md``): one ``NodeGenericODE2`` per shaft
+station with its 5 dofs (ux, uy, phi_x, phi_y, uz) and one ``ObjectGenericODE2`` over all
+stations, with the constant mass, stiffness and damping matrices (dense). Object dof
+``5 * station + k`` is coordinate k of node ``nodes[station]``. The object solves::
+
+    M q'' + D q' + K q = f_grav + f_user(t, q, q')
+    f_user = -Omega(t) G q' - dOmega/dt G q + f_unbalance(t) + sum of registered forces
+
+For a constant speed Omega G is folded into the damping matrix and only the unbalance and
+the registered forces remain in the user function. The ``jacobianUserFunction`` returns
+Exudyn's convention ``fODE2 * (-df_user/dq) + fODE2_t * (-df_user/dq')`` (K and D are added
+by Exudyn): ``fODE2 dOmega G + fODE2_t Omega G`` minus the registered force Jacobians.
+
+Bearing elements attach through ``RotorModel.add_force`` (a Python callable
+``force(t, q, q_t) -> (dofs, f)`` on object-local dof indices ``5 * station + k``, with an
+optional ``jacobian(t, q, q_t) -> (dofs, df/dq, df/dq_t)``), so that every film of the rotor
+is evaluated inside one user-function call. The per-station nodes also carry coordinate
+markers for Exudyn's own coordinate connectors, loads and sensors.
+
+Units SI throughout; forces and moments act on the rotor.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import exudyn as exu
+from exudyn.itemInterface import (NodeGenericODE2, ObjectGenericODE2, VObjectGenericODE2,
+                                  MarkerNodeCoordinate)
+
+from ..rotor.timoshenko import Rotor, assemble, gravity_load, DOFS_PER_NODE
+from ..rotor.speed import check_speed_profile
+
+__all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction",
+           "RotorSimulationSettings", "SolveRotor"]
+
+_ROTOR_KEY = "exudyn_hydro"
+
+
+class RotorModel:
+    """Python side of one rotor object: matrices, speed profile, unbalance, force hooks.
+
+    Attributes (SI): ``rotor``, ``speed_profile``, ``n_dof``, ``M``, ``K`` (shaft and
+    bearings), ``D`` (Rayleigh plus bearings, without Omega G), ``G`` (per unit Omega),
+    ``f_gravity``. The item indices live in the dict that ``CreateRotor`` returns.
+    """
+
+    def __init__(self, rotor, speed_profile, M, K, D, G, f_gravity, jacobian_update,
+                 acceleration_term=True):
+        self.rotor = rotor
+        self.speed_profile = speed_profile
+        self.n_dof = rotor.n_dof
+        self.M, self.K, self.D, self.G = M, K, D, G
+        self.f_gravity = f_gravity
+        self.jacobian_update = jacobian_update
+        self.acceleration_term = bool(acceleration_term)
+        self._const = bool(getattr(speed_profile, "is_constant", False))
+        self._unbalances = [(DOFS_PER_NODE * b.node, float(b.magnitude), float(b.angle))
+                            for b in rotor.unbalances if b.magnitude > 0.0]
+        self._forces = []            # list of (force, jacobian)
+        self._zeros = np.zeros((self.n_dof, self.n_dof))
+        self._omega_jac = None       # Omega at the last Jacobian update
+        self.mbs = None
+        self.object = None
+        self.force_calls = 0
+        self.jacobian_calls = 0
+
+    # ---- matrices that Exudyn holds --------------------------------------------------
+    @property
+    def damping_matrix(self):
+        """The object's damping matrix: D, plus Omega G for a constant speed."""
+        if self._const:
+            return self.D + self.speed_profile.omega(0.0) * self.G
+        return self.D
+
+    def _push_matrices(self):
+        if self.mbs is None:
+            return
+        self.mbs.SetObjectParameter(self.object, "stiffnessMatrix", self.K)
+        self.mbs.SetObjectParameter(self.object, "dampingMatrix", self.damping_matrix)
+
+    def add_stiffness_damping(self, dofs, K, D):
+        """Add constant stiffness and damping blocks (rows and columns ``dofs``); before
+        ``mbs.Assemble()``."""
+        dofs = np.asarray(dofs, dtype=np.int64)
+        ix = np.ix_(dofs, dofs)
+        self.K = self.K.copy(); self.D = self.D.copy()
+        self.K[ix] += K
+        self.D[ix] += D
+        self._push_matrices()
+
+    # ---- hooks -------------------------------------------------------------------------
+    def add_force(self, force, jacobian=None):
+        """Register a force on the rotor.
+
+        ``force(t, q, q_t) -> (dofs, f)``: ``q``, ``q_t`` are ndarrays over all rotor dofs
+        (do not modify them), ``dofs`` an int array of object-local dof indices
+        (``5 * station + k``), ``f`` the generalised forces added there (N, N m).
+
+        ``jacobian(t, q, q_t) -> (dofs, dfdq, dfdq_t)``: the derivatives of those forces
+        with respect to the coordinates and velocities of the same ``dofs``
+        (len(dofs) x len(dofs)); or the string ``"numerical"`` for central differences over
+        ``dofs`` (2 force calls per dof); or None (no contribution: Newton then relies on
+        its iterations -- acceptable for weak forces only).
+        """
+        if not callable(force):
+            raise ValueError(f"force must be callable f(t, q, q_t) -> (dofs, f), got {force!r}")
+        if not (jacobian is None or jacobian == "numerical" or callable(jacobian)):
+            raise ValueError("jacobian must be None, 'numerical' or a callable "
+                             f"(t, q, q_t) -> (dofs, dfdq, dfdq_t), got {jacobian!r}")
+        self._forces.append((force, jacobian))
+        self._install_user_functions()
+        return len(self._forces) - 1
+
+    # ---- Exudyn user functions --------------------------------------------------------
+    def rhs(self, t, q, q_t):
+        """f_user(t, q, q_t) as an ndarray (everything except M, D, K, gravity).
+
+        Written for small per-call overhead (this runs ~2x per step): the coordinates are
+        converted to arrays only when needed, the few unbalances are summed with scalar
+        math (np.cos on a 2-element array costs more than the loop).
+        """
+        sp = self.speed_profile
+        om = sp.omega(t)
+        if self._const:
+            f = np.zeros(self.n_dof)
+            dom = 0.0
+        else:
+            q = np.asarray(q); q_t = np.asarray(q_t)
+            dom = sp.acceleration(t)
+            if self.acceleration_term and dom != 0.0:
+                f = -(self.G @ (om * q_t + dom * q))
+            else:
+                f = -om * (self.G @ q_t)
+        if self._unbalances:
+            phi = sp.angle(t)
+            w2 = om * om
+            for ix, me, beta in self._unbalances:
+                psi = phi + beta
+                c, s = math.cos(psi), math.sin(psi)
+                f[ix] += me * (w2 * c + dom * s)
+                f[ix + 1] += me * (w2 * s - dom * c)
+        if self._forces:
+            q = np.asarray(q); q_t = np.asarray(q_t)
+            for force, _ in self._forces:
+                dofs, fh = force(t, q, q_t)
+                f[dofs] += fh
+        return f
+
+    def _needs_force_function(self):
+        return (not self._const) or bool(self._unbalances) or bool(self._forces)
+
+    def _install_user_functions(self):
+        """Give the object its force function only when there is something to compute
+        (a constant-speed rotor without unbalance or hooks runs on its matrices alone,
+        8.7 instead of 24 us per step at 50 dofs)."""
+        if self.mbs is not None and self._needs_force_function():
+            self.mbs.SetObjectParameter(self.object, "forceUserFunction",
+                                        self.force_user_function)
+
+    def force_user_function(self, mbs, t, itemNumber, q, q_t):
+        self.force_calls += 1
+        return self.rhs(t, q, q_t)
+
+    def jacobian_user_function(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        self.jacobian_calls += 1
+        sp = self.speed_profile
+        if self._const and not self._forces:
+            return self._zeros
+        if self._const:
+            J = np.zeros((self.n_dof, self.n_dof))
+        else:
+            om, dom = sp.omega(t), sp.acceleration(t)
+            self._omega_jac = om
+            if not self.acceleration_term:
+                dom = 0.0
+            J = (fODE2 * dom + fODE2_t * om) * self.G
+        if self._forces:
+            q = np.asarray(q); q_t = np.asarray(q_t)
+            for force, jac in self._forces:
+                if jac is None:
+                    continue
+                if jac == "numerical":
+                    dofs, dfq, dfv = _numerical_jacobian(force, t, q, q_t)
+                else:
+                    dofs, dfq, dfv = jac(t, q, q_t)
+                J[np.ix_(dofs, dofs)] -= fODE2 * np.asarray(dfq) + fODE2_t * np.asarray(dfv)
+        return J
+
+    def pre_step(self, mbs, t):
+        """Ask for a Jacobian update when Omega has moved by more than ``jacobian_update``
+        (relative) since the last one (modified Newton keeps the Jacobian otherwise)."""
+        if self._const or self.jacobian_update is None or self._omega_jac is None:
+            return True
+        om = self.speed_profile.omega(t)
+        if abs(om - self._omega_jac) > self.jacobian_update * max(abs(self._omega_jac), 1.0):
+            mbs.solverSignalJacobianUpdate = True
+        return True
+
+    # ---- helpers -------------------------------------------------------------------
+    def station_dofs(self, station):
+        """Object-local dof indices of ``station`` (ux, uy, phi_x, phi_y, uz)."""
+        _check_station(station, self.rotor)
+        b = DOFS_PER_NODE * station
+        return np.arange(b, b + DOFS_PER_NODE)
+
+    def coordinates(self, configuration=exu.ConfigurationType.Current):
+        """(q, q_t) of all rotor dofs from the mbs."""
+        q = np.concatenate([self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
+                                                   configuration=configuration)
+                            for n in self.nodes])
+        v = np.concatenate([self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t,
+                                                   configuration=configuration)
+                            for n in self.nodes])
+        return q, v
+
+
+def _numerical_jacobian(force, t, q, q_t):
+    dofs, f0 = force(t, q, q_t)
+    dofs = np.asarray(dofs, dtype=np.int64)
+    m = dofs.size
+    dfq = np.empty((m, m)); dfv = np.empty((m, m))
+    for arr, out in ((q, dfq), (q_t, dfv)):
+        for j, d in enumerate(dofs):
+            h = 1e-7 * max(abs(arr[d]), 1e-6 if arr is q else 1e-3)
+            a = arr.copy(); a[d] += h
+            _, fp = force(t, a if arr is q else q, a if arr is q_t else q_t)
+            a[d] -= 2 * h
+            _, fm = force(t, a if arr is q else q, a if arr is q_t else q_t)
+            out[:, j] = (np.asarray(fp) - np.asarray(fm)) / (2 * h)
+    return dofs, dfq, dfv
+
+
+def _check_station(station, rotor):
+    if isinstance(station, bool) or not isinstance(station, (int, np.integer)) \
+            or not (0 <= station < rotor.n_nodes):
+        raise ValueError(f"station must be a node index of the rotor in 0..{rotor.n_nodes - 1}"
+                         f", got {station!r}")
+
+
+def _vector(name, v, n, unit):
+    a = np.zeros(n) if v is None else np.asarray(v, dtype=float).ravel()
+    if a.size != n or not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be {n} finite values ({unit}), got shape {a.shape}")
+    return a
+
+
+def AddStepFunction(mbs, preStep=None, postStep=None):
+    """Register ``preStep(mbs, t)`` / ``postStep(mbs, t)`` (return True to continue).
+
+    Exudyn has one pre-step and one post-step function per system; this installs a
+    dispatcher once and appends to its lists (in ``mbs.sys['exudyn_hydro']``), so that the
+    rotor and every bearing element can add their own. Do not call
+    ``mbs.SetPreStepUserFunction`` yourself afterwards; register through here.
+    """
+    reg = mbs.sys.setdefault(_ROTOR_KEY, {})
+    for key, fn, setter in (("preStep", preStep, mbs.SetPreStepUserFunction),
+                            ("postStep", postStep, mbs.SetPostStepUserFunction)):
+        if fn is None:
+            continue
+        if not callable(fn):
+            raise ValueError(f"{key} must be callable f(mbs, t) -> bool, got {fn!r}")
+        lst = reg.get(key)
+        if lst is None:
+            lst = reg[key] = []
+
+            def dispatch(mbs_, t, _lst=lst):
+                ok = True
+                for f in _lst:
+                    ok = (f(mbs_, t) is not False) and ok
+                return ok
+            setter(dispatch)
+        lst.append(fn)
+
+
+def CreateRotor(mbs, rotor, speedProfile, gravity=(0.0, 0.0, 0.0), rayleighDamping=(0.0, 0.0),
+                initialCoordinates=None, initialVelocities=None, jacobianUpdate=0.01,
+                accelerationTerm=True, show=False):
+    """Add a Timoshenko rotor to ``mbs``: one node per station, one ``ObjectGenericODE2``.
+
+    Parameters
+    ----------
+    mbs : exudyn MainSystem
+    rotor : exudyn_hydro.rotor.Rotor
+        Nodes, sections, disks and unbalances.
+    speedProfile : ConstantSpeed, LinearRunUp or an object with omega(t) (rad/s),
+        acceleration(t) (rad/s^2), angle(t) (rad).
+    gravity : 3 floats
+        Gravitational acceleration (m/s^2) in the inertial frame, e.g. [0, -9.81, 0].
+    rayleighDamping : (alpha, beta)
+        Shaft damping D = alpha M + beta K_shaft (1/s, s).
+    initialCoordinates, initialVelocities : arrays of rotor.n_dof or None
+        Initial q (m, rad) and q_t (m/s, rad/s), dof order ``5 * station + k``.
+    jacobianUpdate : float or None
+        For a varying speed: relative change of Omega after which a Jacobian update is
+        signalled to modified Newton (None: never).
+    accelerationTerm : bool
+        Include dOmega/dt G q (True): the rate of change of the spin angular momentum
+        Ip Omega n along the tilted axis n, with the drive torque acting about the fixed
+        z axis (the speed is prescribed in the inertial frame). If the driving torque acts
+        about the tilted shaft axis itself, it cancels this term: pass False. The
+        unbalance's tangential dOmega/dt force is always included.
+    show : bool
+        Show the (undrawn) object in Exudyn's renderer.
+
+    Returns
+    -------
+    dict with ``nodes`` (node index per station), ``object``, ``markers`` (per station a
+    list of 5 ``MarkerNodeCoordinate`` indices in dof order), ``model`` (the
+    ``RotorModel``: matrices, force hooks), ``rotor``.
+    """
+    if not isinstance(rotor, Rotor):
+        raise ValueError(f"rotor must be an exudyn_hydro.rotor.Rotor, got {type(rotor).__name__}")
+    check_speed_profile(speedProfile)
+    g = _vector("gravity", gravity, 3, "m/s^2")
+    ab = _vector("rayleighDamping", rayleighDamping, 2, "1/s, s")
+    if np.any(ab < 0):
+        raise ValueError(f"rayleighDamping must be >= 0, got {tuple(ab)}")
+    if jacobianUpdate is not None and not (isinstance(jacobianUpdate, (int, float))
+                                           and 0 < jacobianUpdate < math.inf):
+        raise ValueError(f"jacobianUpdate must be a positive number or None, got "
+                         f"{jacobianUpdate!r}")
+    n = rotor.n_dof
+    q0 = _vector("initialCoordinates", initialCoordinates, n, "m, rad")
+    v0 = _vector("initialVelocities", initialVelocities, n, "m/s, rad/s")
+    mats = assemble(rotor)
+    D = ab[0] * mats.M + ab[1] * mats.K
+    model = RotorModel(rotor, speedProfile, mats.M, mats.K.copy(), D, mats.G,
+                       gravity_load(rotor, g, mats.M), jacobianUpdate,
+                       acceleration_term=accelerationTerm)
+    nodes = []
+    for i in range(rotor.n_nodes):
+        s = slice(DOFS_PER_NODE * i, DOFS_PER_NODE * (i + 1))
+        nodes.append(mbs.AddNode(NodeGenericODE2(
+            name=f"rotorStation{i}", referenceCoordinates=[0.0] * DOFS_PER_NODE,
+            initialCoordinates=list(q0[s]), initialCoordinates_t=list(v0[s]),
+            numberOfODE2Coordinates=DOFS_PER_NODE)))
+    obj = mbs.AddObject(ObjectGenericODE2(
+        name="rotor", nodeNumbers=nodes, massMatrix=model.M, stiffnessMatrix=model.K,
+        dampingMatrix=model.damping_matrix, forceVector=list(model.f_gravity),
+        jacobianUserFunction=model.jacobian_user_function,
+        visualization=VObjectGenericODE2(show=show)))
+    markers = [[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nd, coordinate=k))
+                for k in range(DOFS_PER_NODE)] for nd in nodes]
+    model.mbs, model.object, model.nodes = mbs, obj, nodes
+    model._install_user_functions()
+    if not model._const:
+        AddStepFunction(mbs, preStep=model.pre_step)
+    return {"nodes": nodes, "object": obj, "markers": markers, "model": model,
+            "rotor": rotor}
+
+
+def _matrix2(name, v, unit):
+    a = np.zeros((2, 2)) if v is None else np.asarray(v, dtype=float)
+    if a.ndim == 0:
+        a = float(a) * np.eye(2)
+    if a.shape != (2, 2) or not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be a finite number or 2x2 [[xx, xy], [yx, yy]] "
+                         f"({unit}), got {v!r}")
+    return a
+
+
+def CreateLinearBearing(mbs, rotorItems, station, stiffness, damping=0.0, tiltStiffness=0.0,
+                        tiltDamping=0.0, axialStiffness=0.0, axialDamping=0.0):
+    """Linear spring-damper bearing between a rotor station and the ground.
+
+    Force on the rotor: -K (ux, uy) - C (ux', uy') with K = [[kxx, kxy], [kyx, kyy]] (N/m)
+    and C = [[cxx, cxy], [cyx, cyy]] (N s/m) (a scalar means isotropic); optional
+    isotropic tilt stiffness/damping on (phi_x, phi_y) (N m/rad, N m s/rad) and axial
+    stiffness/damping on uz (N/m, N s/m). Added to the rotor object's constant matrices, so
+    it costs nothing per step; call before ``mbs.Assemble()``.
+
+    Returns dict with ``object`` (the rotor object), ``station``, ``dofs`` (object-local),
+    ``stiffness`` and ``damping`` (5 x 5 blocks over the station's dofs).
+    """
+    model = rotorItems.get("model") if isinstance(rotorItems, dict) else None
+    if not isinstance(model, RotorModel) or model.mbs is not mbs:
+        raise ValueError("rotorItems must be the dict that CreateRotor(mbs, ...) returned "
+                         "for this mbs")
+    _check_station(station, model.rotor)
+    Kxy = _matrix2("stiffness", stiffness, "N/m")
+    Cxy = _matrix2("damping", damping, "N s/m")
+    vals = {}
+    for name, v, unit in (("tiltStiffness", tiltStiffness, "N m/rad"),
+                          ("tiltDamping", tiltDamping, "N m s/rad"),
+                          ("axialStiffness", axialStiffness, "N/m"),
+                          ("axialDamping", axialDamping, "N s/m")):
+        if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v)):
+            raise ValueError(f"{name} must be a finite number ({unit}), got {v!r}")
+        vals[name] = float(v)
+    K = np.zeros((5, 5)); C = np.zeros((5, 5))
+    K[:2, :2] = Kxy; C[:2, :2] = Cxy
+    K[2, 2] = K[3, 3] = vals["tiltStiffness"]; C[2, 2] = C[3, 3] = vals["tiltDamping"]
+    K[4, 4] = vals["axialStiffness"]; C[4, 4] = vals["axialDamping"]
+    dofs = model.station_dofs(station)
+    model.add_stiffness_damping(dofs, K, C)
+    return {"object": model.object, "station": station, "dofs": dofs, "stiffness": K,
+            "damping": C}
+
+
+def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonTolerance=1e-6,
+                            sensorWritePeriod=None, verboseMode=0, writeSolutionToFile=False):
+    """Generalized-alpha settings that the notes found robust with Python user functions.
+
+    ``endTime`` and ``stepSize`` in s; modified Newton with relative and absolute tolerance
+    ``newtonTolerance``; one Exudyn thread; sensors every ``sensorWritePeriod`` s (default:
+    every step); no solution file unless asked.
+    """
+    for name, v in (("endTime", endTime), ("stepSize", stepSize)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be a finite number > 0 (s), got {v!r}")
+    if not (0.0 <= spectralRadius <= 1.0):
+        raise ValueError(f"spectralRadius must lie in [0, 1], got {spectralRadius!r}")
+    s = exu.SimulationSettings()
+    ti = s.timeIntegration
+    ti.endTime = float(endTime)
+    ti.numberOfSteps = max(1, int(round(endTime / stepSize)))
+    ti.generalizedAlpha.spectralRadius = float(spectralRadius)
+    ti.newton.useModifiedNewton = True
+    ti.newton.relativeTolerance = newtonTolerance
+    ti.newton.absoluteTolerance = newtonTolerance
+    ti.verboseMode = int(verboseMode)
+    s.parallel.numberOfThreads = 1
+    s.solution.file.write = bool(writeSolutionToFile)
+    s.solution.sensors.writePeriod = float(stepSize if sensorWritePeriod is None
+                                           else sensorWritePeriod)
+    s.show.computationTime = False
+    s.show.statistics = False
+    return s
+
+
+def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.GeneralizedAlpha):
+    """Check the settings against what is known to fail with Python force functions, then
+    ``mbs.SolveDynamic``. Returns the solver's success flag."""
+    implicit = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
+    if solverType not in implicit:
+        raise ValueError(f"solverType must be implicit (GeneralizedAlpha or "
+                         f"TrapezoidalIndex2); explicit solvers need steps ~25x smaller with "
+                         f"bearing films and report NaN states as success; got {solverType}")
+    if simulationSettings.parallel.numberOfThreads != 1:
+        raise ValueError("simulationSettings.parallel.numberOfThreads must be 1 with Python "
+                         "user functions (2 threads hung); parallelise inside numba instead")
+    if not mbs.systemIsConsistent:
+        mbs.Assemble()
+    return mbs.SolveDynamic(simulationSettings, solverType=solverType)
