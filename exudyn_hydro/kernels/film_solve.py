@@ -12,7 +12,8 @@ Common part of the parameter vector ``prm`` (film kernels append their own entri
     11 tol, 12 max_iter, 13 1/dt (1/s, 0 for steady), 14 F at the j=0 edge, 15 F at j=n2
 """
 from .._jit import jit
-from .reynolds import (sweep_lines, factor_lines, pressure_span, max_residual, update_fraction_field,
+from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
+                       linear_residual_field, pressure_span, max_residual, update_fraction_field,
                        mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
 from .multigrid import build_coarse, apply_coarse
@@ -21,35 +22,42 @@ from .multigrid import build_coarse, apply_coarse
 @jit
 def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                  F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
-                 max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj):
+                 max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
     """Iterate line sweeps + multigrid corrections to convergence (full film or two-phase).
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
     coarse operators are built once per solve. The two-phase Jacobian changes with F(p),
     so its lines are assembled and its coarse operators rebuilt at every iteration.
     m1 ... wm: multigrid level hierarchy (multigrid.py; m1 empty: no coarse correction);
-    Li, Si, Lj: line factor scratch (reynolds.factor_lines).
+    Li, Si, Lj: line factor scratch (reynolds.factor_lines); R, bsrc: (n1, n2) scratch
+    for the residual and the full-film right-hand side.
     stats[0] <- iterations, stats[1] <- last relative pressure update,
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
     if not two_phase:
         factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
+        linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                      F_old, inv_dt, fixed, bsrc)
         build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
-                     nl, m1, m2, off, first, ratio, A)
+                     nl, m1, m2, off, first, ratio, A, wl)
     it = 0
     rel = 1.0
     floor = 1.0
     while it < max_iter:
         it += 1
-        d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                        hdot, F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
-                        omega, w1, w2, Li, Si, Lj, not two_phase)
         if two_phase:
+            d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                            hdot, F_old, inv_dt, fixed, True, T, r0, alpha_b, p0, T0,
+                            omega, w1, w2, Li, Si, Lj, False)
             build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, True,
-                         nl, m1, m2, off, first, ratio, A)
-        dc = apply_coarse(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                          hdot, F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
+                         nl, m1, m2, off, first, ratio, A, wl)
+            residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                           F_old, inv_dt, fixed, R)
+        else:
+            d = sweep_linear(p, bsrc, g1, g2, fixed, Li, Si, Lj, omega, w1, w2)
+            linear_residual_field(p, bsrc, g1, g2, fixed, R)
+        dc = apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
                           nl, m1, m2, off, first, ratio, A, wl, wm)
         if dc > d:
             d = dc
@@ -66,7 +74,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
 @jit
 def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj):
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
     """Warm start, solve and balance one film in place.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
@@ -99,7 +107,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
         solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                      F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6], prm[9],
-                     tol, max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj)
+                     tol, max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
     elif model == MODEL_REYNOLDS or model == MODEL_JFO:
         solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                               hdot, F_acc, inv_dt, fixed, mask, prm[2], model == MODEL_JFO,
@@ -108,6 +116,6 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     else:
         solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                      F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
-                     max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj)
+                     max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
                inv_dt, fixed, supply_out, flows)

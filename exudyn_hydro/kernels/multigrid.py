@@ -21,8 +21,8 @@ coarse cells (no free fine cell) are identity rows (ACT = 0).
 import numpy as np
 
 from .._jit import jit
-from .tridiag import thomas, thomas_periodic
-from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, _apply_update
+from .tridiag import thomas_factor, thomas_apply, periodic_factor, periodic_apply
+from .reynolds import _own_slope_coefficient, _sum_conductance, _apply_update
 
 
 #: Over-correction of the piecewise-constant prolongation. Aggregation coarse spaces
@@ -62,8 +62,37 @@ def plan_levels(n1, n2, min_cells=16):
 
 
 def allocate(plan):
-    """Flat level arrays: (8, size) floats for D, W, E, S, N, B, X, ACT."""
-    return np.zeros((8, max(plan["size"], 1)))
+    """Flat level arrays (16, size): D, W, E, S, N, B, X, ACT, then the line factors.
+
+    Rows 8-11: lo, cp, 1/beta, z of the periodic i-lines (level lv, line j stored
+    contiguously at off[lv] + j * m1[lv]); row 12: the Sherman-Morrison scalars of line j
+    at off[lv] + 2 j; rows 13-14: cp, 1/beta of the j-lines (stored like the cells).
+    """
+    return np.zeros((16, max(plan["size"], 1)))
+
+
+@jit
+def _factor_level(lv, m1, m2, off, A, wl):
+    """Factor the i-lines and j-lines of level lv once per operator (rows 8-14 of A)."""
+    n1 = m1[lv]
+    n2 = m2[lv]
+    o = off[lv]
+    di = wl[1]
+    up = wl[2]
+    for j in range(n2):
+        t = o + j * n1
+        lo = A[8, t:t + n1]
+        for i in range(n1):
+            k = o + i * n2 + j
+            lo[i] = A[1, k]
+            di[i] = A[0, k]
+            up[i] = A[2, k]
+        periodic_factor(n1, lo, di, up, A[9, t:t + n1], A[10, t:t + n1], A[11, t:t + n1],
+                        wl[5], A[12, o + 2 * j:o + 2 * j + 2])
+    for i in range(n1):
+        k0 = o + i * n2
+        thomas_factor(n2, A[3, k0:k0 + n2], A[0, k0:k0 + n2], A[4, k0:k0 + n2],
+                      A[13, k0:k0 + n2], A[14, k0:k0 + n2])
 
 
 @jit
@@ -72,16 +101,12 @@ def _line_sweeps(lv, m1, m2, off, A, wl, wm):
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
-    D = A[0]
     W = A[1]
     E = A[2]
     S = A[3]
     N = A[4]
     B = A[5]
     X = A[6]
-    lo = wl[0]
-    di = wl[1]
-    up = wl[2]
     rhs = wl[3]
     x = wl[4]
     for j in range(n2):
@@ -92,34 +117,24 @@ def _line_sweeps(lv, m1, m2, off, A, wl, wm):
                 r -= S[k] * X[k - 1]
             if j < n2 - 1:
                 r -= N[k] * X[k + 1]
-            lo[i] = W[k]
-            di[i] = D[k]
-            up[i] = E[k]
             rhs[i] = r
-        if n1 >= 3:
-            thomas_periodic(n1, lo, di, up, rhs, x, wl[5], wl[6], wl[7])
-        else:
-            for i in range(n1):
-                x[i] = rhs[i] / di[i]
+        t = o + j * n1
+        periodic_apply(n1, A[8, t:t + n1], A[9, t:t + n1], A[10, t:t + n1], A[11, t:t + n1],
+                       A[12, o + 2 * j:o + 2 * j + 2], rhs, x)
         for i in range(n1):
             X[o + i * n2 + j] = x[i]
-    lo = wm[0]
-    di = wm[1]
-    up = wm[2]
     rhs = wm[3]
     x = wm[4]
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
+        k0 = o + i * n2
         for j in range(n2):
-            k = o + i * n2 + j
-            lo[j] = S[k] if j > 0 else 0.0
-            di[j] = D[k]
-            up[j] = N[k] if j < n2 - 1 else 0.0
+            k = k0 + j
             rhs[j] = B[k] - W[k] * X[o + im * n2 + j] - E[k] * X[o + ip * n2 + j]
-        thomas(n2, lo, di, up, rhs, x, wm[5])
+        thomas_apply(n2, S[k0:k0 + n2], A[13, k0:k0 + n2], A[14, k0:k0 + n2], rhs, x)
         for j in range(n2):
-            X[o + i * n2 + j] = x[j]
+            X[k0 + j] = x[j]
 
 
 @jit
@@ -286,7 +301,7 @@ def _takes_correction(fixed, F, i, j, two_phase):
 
 @jit
 def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
-                 nl, m1, m2, off, first, ratio, A):
+                 nl, m1, m2, off, first, ratio, A, wl):
     """Aggregate the fine Newton Jacobian into the coarse stencils of every level."""
     if nl == 0:
         return
@@ -380,13 +395,14 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
                 N[k] = 0.0
     for lv in range(nl - 1):
         _galerkin(lv, m1, m2, off, ratio, A)
+    for lv in range(nl):
+        _factor_level(lv, m1, m2, off, A, wl)
 
 
 @jit
-def apply_coarse(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                 F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0,
+def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
                  nl, m1, m2, off, first, ratio, A, wl, wm):
-    """Restrict the fine residual, V-cycle on the built hierarchy, add the correction.
+    """Restrict the fine residual R (kg/s), V-cycle on the built hierarchy, add the correction.
 
     Returns the largest |dp| applied (Pa).
     """
@@ -407,8 +423,7 @@ def apply_coarse(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             kc = o + a1 * cm2 + j // q2
             if ACT[kc] == 0.0 or not _takes_correction(fixed, F, i, j, two_phase):
                 continue
-            B[kc] -= cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                                   a_st, h, hdot, F_old, inv_dt)
+            B[kc] -= R[i, j]
     v_cycle(nl, m1, m2, off, ratio, A, wl, wm, 4)
     X = A[6]
     big = 0.0

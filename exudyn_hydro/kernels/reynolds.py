@@ -278,6 +278,119 @@ def factor_lines(g1, g2, fixed, Li, Si, Lj, w1):
 
 
 @jit
+def residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
+                   inv_dt, fixed, R):
+    """R <- net outflow of every free cell (kg/s), 0 on supply cells."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                R[i, j] = 0.0
+            else:
+                R[i, j] = cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
+                                        Fb_hi, a_st, h, hdot, F_old, inv_dt)
+
+
+@jit
+def linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
+                  inv_dt, fixed, b):
+    """Right-hand side b of the full-film system A p = b (kg/s).
+
+    With F fixed the balance is linear: R = A p - b, where A holds the Poiseuille
+    conductances and b the Couette, squeeze and edge terms; supply cells get b = p_fix
+    (identity rows). Evaluated as b = A p - R(p) at the current p, so it is consistent
+    with cell_residual by construction.
+    """
+    n1, n2 = p.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                b[i, j] = p[i, j]
+                continue
+            ap = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
+                  - g1[ip, j] * p[ip, j])
+            if j > 0:
+                ap -= g2[i, j] * p[i, j - 1]
+            if j < n2 - 1:
+                ap -= g2[i, j + 1] * p[i, j + 1]
+            b[i, j] = ap - cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
+                                         Fb_hi, a_st, h, hdot, F_old, inv_dt)
+
+
+@jit
+def linear_residual_field(p, b, g1, g2, fixed, R):
+    """R <- A p - b of the full-film system (kg/s), 0 on supply cells."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                R[i, j] = 0.0
+                continue
+            jm = j - 1 if j > 0 else 0
+            jp = j + 1 if j < n2 - 1 else n2 - 1
+            wlo = g2[i, j] if j > 0 else 0.0
+            whi = g2[i, j + 1] if j < n2 - 1 else 0.0
+            R[i, j] = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
+                       - g1[ip, j] * p[ip, j] - wlo * p[i, jm] - whi * p[i, jp] - b[i, j])
+
+
+@jit
+def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w1, w2):
+    """One factored line-Gauss-Seidel sweep of A p = b (i-lines, then j-lines).
+
+    Each line is solved for the new pressures directly, the couplings to the other lines
+    moved to the right-hand side; only p, b, the coupling conductances and the factors are
+    read, which keeps the strided i-line pass in cache. Returns the largest |dp| (Pa).
+    """
+    n1, n2 = p.shape
+    big = 0.0
+    rhs = w1[3]
+    x = w1[4]
+    for j in range(n2):
+        for i in range(n1):
+            if fixed[i, j] >= 0:
+                rhs[i] = p[i, j]
+                continue
+            r = b[i, j]
+            if j > 0:
+                r += g2[i, j] * p[i, j - 1]
+            if j < n2 - 1:
+                r += g2[i, j + 1] * p[i, j + 1]
+            rhs[i] = r
+        periodic_apply(n1, Li[0, j], Li[1, j], Li[2, j], Li[3, j], Si[j], rhs, x)
+        for i in range(n1):
+            if fixed[i, j] < 0:
+                d = omega * (x[i] - p[i, j])
+                p[i, j] += d
+                d = abs(d)
+                if d > big:
+                    big = d
+    rhs = w2[3]
+    x = w2[4]
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                rhs[j] = p[i, j]
+            else:
+                rhs[j] = b[i, j] + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
+        thomas_apply(n2, Lj[0, i], Lj[1, i], Lj[2, i], rhs, x)
+        for j in range(n2):
+            if fixed[i, j] < 0:
+                d = omega * (x[j] - p[i, j])
+                p[i, j] += d
+                d = abs(d)
+                if d > big:
+                    big = d
+    return big
+
+
+@jit
 def pressure_span(p, floor):
     lo = p[0, 0]
     hi = p[0, 0]
@@ -290,6 +403,11 @@ def pressure_span(p, floor):
             if v > hi:
                 hi = v
     s = hi - lo
+    # a nearly uniform field (e.g. a half-frequency whirl) has no span to measure updates
+    # against; round-off of the absolute pressure (~1e-16 * p) then sets the floor
+    a = 1e-3 * max(abs(hi), abs(lo))
+    if a > floor:
+        floor = a
     return s if s > floor else floor
 
 
