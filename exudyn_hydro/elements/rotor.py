@@ -64,6 +64,8 @@ class RotorModel:
         self._omega_jac = None       # Omega at the last Jacobian update
         self.mbs = None
         self.object = None
+        self.body_nodes = []         # extra bodies appended by add_body (rings, housings)
+        self.gravity = np.zeros(3)
         self.force_calls = 0
         self.jacobian_calls = 0
 
@@ -200,6 +202,66 @@ class RotorModel:
         return True
 
     # ---- helpers -------------------------------------------------------------------
+    def add_body(self, massDiagonal, name="body", initialCoordinates=None,
+                 initialVelocities=None, gravityForce=None):
+        """Append a rigid body (bushing, ring, housing) to this rotor's object; before
+        ``mbs.Assemble()``.
+
+        The body gets its own ``NodeGenericODE2`` with ``len(massDiagonal)`` coordinates
+        (for a bearing ring: x, y, phi_x, phi_y in m and rad, optionally its spin angle
+        about z in rad) and is appended to the object's ``nodeNumbers``, so that its
+        coordinates follow the rotor's in the object (local dof ``n_dof_before + k``) and
+        a bearing film between a shaft station and the body is computed -- force and
+        Jacobian, including the shaft-body coupling blocks -- inside the rotor's one
+        ``ObjectGenericODE2``. Exudyn's ``jacobianUserFunction`` only covers its own
+        object's coordinates; this is why bodies that films couple to the shaft live here.
+
+        ``massDiagonal``: mass (kg) and inertias (kg m^2) per coordinate, all > 0;
+        ``gravityForce``: constant generalised force per coordinate (N, N m), default from
+        the rotor's gravity on the first two (translational) coordinates.
+        Returns (node index, object-local dof indices of the body).
+        """
+        if self.mbs is None:
+            raise RuntimeError("add_body needs a rotor created by CreateRotor")
+        if self.mbs.systemIsConsistent:
+            raise RuntimeError("add_body must be called before mbs.Assemble()")
+        m = np.asarray(massDiagonal, dtype=float).ravel()
+        if m.size < 1 or not np.all(np.isfinite(m)) or np.any(m <= 0):
+            raise ValueError(f"massDiagonal must be finite values > 0 (kg, kg m^2), got "
+                             f"{massDiagonal!r}")
+        nb = m.size
+        q0 = _vector("initialCoordinates", initialCoordinates, nb, "m, rad")
+        v0 = _vector("initialVelocities", initialVelocities, nb, "m/s, rad/s")
+        if gravityForce is None:
+            fg = np.zeros(nb)
+            g = getattr(self, "gravity", np.zeros(3))
+            fg[:min(2, nb)] = m[0] * g[:min(2, nb)]
+        else:
+            fg = _vector("gravityForce", gravityForce, nb, "N, N m")
+        n0 = self.n_dof
+        n1 = n0 + nb
+
+        def pad(A):
+            B = np.zeros((n1, n1))
+            B[:n0, :n0] = A
+            return B
+        self.M = pad(self.M)
+        self.M[n0:, n0:] = np.diag(m)
+        self.K, self.D, self.G = pad(self.K), pad(self.D), pad(self.G)
+        self.f_gravity = np.concatenate([self.f_gravity, fg])
+        self.n_dof = n1
+        self._zeros = np.zeros((n1, n1))
+        node = self.mbs.AddNode(NodeGenericODE2(
+            name=name, referenceCoordinates=[0.0] * nb, initialCoordinates=list(q0),
+            initialCoordinates_t=list(v0), numberOfODE2Coordinates=nb))
+        self.body_nodes.append(node)
+        mbs = self.mbs
+        mbs.SetObjectParameter(self.object, "nodeNumbers", list(self.nodes) + self.body_nodes)
+        mbs.SetObjectParameter(self.object, "massMatrix", self.M)
+        mbs.SetObjectParameter(self.object, "forceVector", list(self.f_gravity))
+        self._push_matrices()
+        return node, np.arange(n0, n1)
+
     def station_dofs(self, station):
         """Object-local dof indices of ``station`` (ux, uy, phi_x, phi_y, uz)."""
         _check_station(station, self.rotor)
@@ -207,13 +269,13 @@ class RotorModel:
         return np.arange(b, b + DOFS_PER_NODE)
 
     def coordinates(self, configuration=exu.ConfigurationType.Current):
-        """(q, q_t) of all rotor dofs from the mbs."""
+        """(q, q_t) of all object dofs (stations, then added bodies) from the mbs."""
         q = np.concatenate([self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
                                                    configuration=configuration)
-                            for n in self.nodes])
+                            for n in list(self.nodes) + self.body_nodes])
         v = np.concatenate([self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates_t,
                                                    configuration=configuration)
-                            for n in self.nodes])
+                            for n in list(self.nodes) + self.body_nodes])
         return q, v
 
 
@@ -345,6 +407,7 @@ def CreateRotor(mbs, rotor, speedProfile, gravity=(0.0, 0.0, 0.0), rayleighDampi
     markers = [[mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nd, coordinate=k))
                 for k in range(DOFS_PER_NODE)] for nd in nodes]
     model.mbs, model.object, model.nodes = mbs, obj, nodes
+    model.gravity = g
     model._install_user_functions()
     if not model._const:
         AddStepFunction(mbs, preStep=model.pre_step)

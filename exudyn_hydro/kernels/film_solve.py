@@ -20,23 +20,38 @@ from .multigrid import build_coarse, apply_coarse
 
 
 @jit
+def _filled_set_changed(F, snap):
+    """Compare the set of fully filled cells (F == 1) with the snapshot; update it."""
+    n1, n2 = F.shape
+    changed = False
+    for i in range(n1):
+        for j in range(n2):
+            v = 1.0 if F[i, j] >= 1.0 else 0.0
+            if v != snap[i, j]:
+                changed = True
+                snap[i, j] = v
+    return changed
+
+
+@jit
 def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                  F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
                  max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
     """Iterate line sweeps + multigrid corrections to convergence (full film or two-phase).
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
-    coarse operators are built once per solve. The two-phase Jacobian changes with F(p),
-    so its lines are assembled and its coarse operators rebuilt at every iteration.
+    coarse operators are built once per solve. The two-phase Jacobian changes with F(p):
+    lines through degassed cells are assembled at every sweep (fully filled lines reuse
+    the full-film factors) and the coarse operators are rebuilt at every iteration.
     m1 ... wm: multigrid level hierarchy (multigrid.py; m1 empty: no coarse correction);
     Li, Si, Lj: line factor scratch (reynolds.factor_lines); R, bsrc: (n1, n2) scratch
-    for the residual and the full-film right-hand side.
+    for the residual and the full-film right-hand side (two-phase: the filled-set snapshot).
     stats[0] <- iterations, stats[1] <- last relative pressure update,
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
+    factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
     if not two_phase:
-        factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
         linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                       F_old, inv_dt, fixed, bsrc)
         build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
@@ -49,9 +64,13 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         if two_phase:
             d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                             hdot, F_old, inv_dt, fixed, True, T, r0, alpha_b, p0, T0,
-                            omega, w1, w2, Li, Si, Lj, False)
-            build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, True,
-                         nl, m1, m2, off, first, ratio, A, wl)
+                            omega, w1, w2, Li, Si, Lj, True)
+            # the coarse operator only sees fully filled cells, where the Newton matrix is
+            # the fixed full-film one: rebuild it only when the filled set has changed
+            changed = _filled_set_changed(F, bsrc)
+            if it == 1 or changed:
+                build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, True,
+                             nl, m1, m2, off, first, ratio, A, wl)
             residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                            F_old, inv_dt, fixed, R)
         else:

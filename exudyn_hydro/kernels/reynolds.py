@@ -134,9 +134,10 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
                 Li, Si, Lj, factored):
     """One line-Newton sweep over all i-lines then all j-lines; returns the largest |dp| (Pa).
 
-    w1: scratch (8, n1), w2: scratch (8, n2). With ``factored`` the line matrices are the
-    full-film ones factored by factor_lines into Li, Si, Lj (only the right-hand sides are
-    built); otherwise they are assembled and solved here.
+    w1: scratch (8, n1), w2: scratch (8, n2). With ``factored`` the full-film line
+    matrices factored by factor_lines into Li, Si, Lj are used for every line on which
+    they are the Newton matrix (all lines of a full-film solve; the fully filled lines,
+    dF = 0, of a two-phase solve); other lines are assembled and solved here.
     """
     n1, n2 = p.shape
     big = 0.0
@@ -147,6 +148,12 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
     x = w1[4]
     for j in range(n2):
         nfree = 0
+        use_f = factored
+        if two_phase and use_f:
+            for i in range(n1):
+                if dF[i, j] != 0.0:
+                    use_f = False
+                    break
         for i in range(n1):
             if fixed[i, j] >= 0:
                 lo[i] = 0.0
@@ -159,7 +166,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             ip = i + 1 if i < n1 - 1 else 0
             rhs[i] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
                                     a_st, h, hdot, F_old, inv_dt)
-            if factored:
+            if use_f:
                 continue
             dd = _sum_conductance(i, j, g1, g2)
             ll = -g1[i, j]
@@ -180,7 +187,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             up[i] = uu
         if nfree == 0:
             continue
-        if factored:
+        if use_f:
             periodic_apply(n1, Li[0, j], Li[1, j], Li[2, j], Li[3, j], Si[j], rhs, x)
         else:
             thomas_periodic(n1, lo, di, up, rhs, x, w1[5], w1[6], w1[7])
@@ -197,6 +204,12 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
     x = w2[4]
     for i in range(n1):
         nfree = 0
+        use_f = factored
+        if two_phase and use_f:
+            for j in range(n2):
+                if dF[i, j] != 0.0:
+                    use_f = False
+                    break
         for j in range(n2):
             if fixed[i, j] >= 0:
                 lo[j] = 0.0
@@ -207,7 +220,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             nfree += 1
             rhs[j] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
                                     a_st, h, hdot, F_old, inv_dt)
-            if factored:
+            if use_f:
                 continue
             dd = _sum_conductance(i, j, g1, g2)
             ll = -g2[i, j] if j > 0 else 0.0
@@ -226,7 +239,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             up[j] = uu
         if nfree == 0:
             continue
-        if factored:
+        if use_f:
             thomas_apply(n2, Lj[0, i], Lj[1, i], Lj[2, i], rhs, x)
         else:
             thomas(n2, lo, di, up, rhs, x, w2[5])

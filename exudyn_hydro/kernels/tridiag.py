@@ -25,23 +25,32 @@ def thomas(n, lo, di, up, rhs, x, cp):
 def thomas_periodic(n, lo, di, up, rhs, x, cp, z, dmod):
     """Solve a cyclic tridiagonal system of size n >= 3 into x (Sherman-Morrison).
 
-    cp, z, dmod are scratch arrays; lo, di, up, rhs are not modified.
+    Both Thomas solves of the Sherman-Morrison formula share one elimination pass (one
+    division per row instead of two). cp, z, dmod are scratch; lo, di, up, rhs are not
+    modified.
     """
     gamma = -di[0]
     alpha = lo[0]
-    beta = up[n - 1]
-    for k in range(n):
-        dmod[k] = di[k]
-    dmod[0] = di[0] - gamma
-    dmod[n - 1] = di[n - 1] - alpha * beta / gamma
-    thomas(n, lo, dmod, up, rhs, x, cp)
-    # second right-hand side u = (gamma, 0, ..., 0, beta); reuse z for it in place
-    for k in range(n):
-        z[k] = 0.0
-    z[0] = gamma
-    z[n - 1] = beta
-    # solve in place: thomas reads rhs before writing x at each index, so aliasing is safe
-    thomas(n, lo, dmod, up, z, z, cp)
+    beta_c = up[n - 1]
+    # row 0 and row n-1 carry the modified diagonal; dmod holds 1/beta
+    b0 = di[0] - gamma
+    dmod[0] = 1.0 / b0
+    cp[0] = up[0] * dmod[0]
+    x[0] = rhs[0] * dmod[0]
+    z[0] = gamma * dmod[0]
+    for k in range(1, n):
+        dk = di[k]
+        if k == n - 1:
+            dk = di[n - 1] - alpha * beta_c / gamma
+        ib = 1.0 / (dk - lo[k] * cp[k - 1])
+        dmod[k] = ib
+        cp[k] = up[k] * ib
+        x[k] = (rhs[k] - lo[k] * x[k - 1]) * ib
+        uk = beta_c if k == n - 1 else 0.0
+        z[k] = (uk - lo[k] * z[k - 1]) * ib
+    for k in range(n - 2, -1, -1):
+        x[k] -= cp[k] * x[k + 1]
+        z[k] -= cp[k] * z[k + 1]
     fact = (x[0] + alpha * x[n - 1] / gamma) / (1.0 + z[0] + alpha * z[n - 1] / gamma)
     for k in range(n):
         x[k] -= fact * z[k]

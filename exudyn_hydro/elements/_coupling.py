@@ -1,0 +1,402 @@
+"""Private glue between film solvers and the rotor's force hook (no Exudyn calls in the hot path).
+
+A *coupling* is one film between two coordinate sets of the rotor's ``ObjectGenericODE2``
+(a shaft station, a ring or housing body added by ``RotorModel.add_body``, or ground). It
+owns
+
+* a constant matrix ``A`` (4 x n_local) that maps the local coordinates ``q[dofs]`` to the
+  film's relative kinematics (ex, ey, phi_x, phi_y of the journal relative to the bore;
+  the same ``A`` maps velocities), so that by virtual work the generalised forces are
+  ``A^T (Fx, Fy, Mx, My)``; friction torques go to spin coordinates where these are dofs;
+* a preallocated kinematics vector (one numba call per evaluation, the film allocates
+  nothing);
+* the Jacobian by central differences in the relative variables (positions, velocities,
+  spin rates), mapped back by ``B df A``;
+* the history bookkeeping: every evaluation within a step starts from the committed field
+  (the film does that), ``dt`` passed to the film is the time since the last commit, and
+  the post-step function commits the film at the accepted state.
+
+Step sizes of the finite differences (the reasons are in ``../shared/EXUDYN_NOTES.md``):
+the velocity step must not cross the cavitation switch, dV = 1e-6 max(|v|, 1e-3 m/s);
+positions use 1e-5 c (truncation ~1e-10, far above the solver noise of ~1e-9 of the force).
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..films._base import FilmConvergenceError
+
+#: Relative position step of the film Jacobian (-, of the clearance).
+POSITION_STEP = 1e-5
+#: Relative velocity step and its floor (m/s): dV = VELOCITY_STEP max(|v|, VELOCITY_FLOOR).
+VELOCITY_STEP = 1e-6
+VELOCITY_FLOOR = 1e-3
+#: Relative spin-rate step and its floor (rad/s) for ring speeds that are dofs.
+SPIN_STEP = 1e-6
+SPIN_FLOOR = 1.0
+#: Smoothing length of the C1 contact penalty (-, of the clearance).
+CONTACT_SMOOTHING = 0.02
+#: Default contact stiffness per unit bearing length (N/m per m): 1 % of steel's E, a soft
+#: line contact that keeps the penalty resolvable by the implicit step.
+CONTACT_STIFFNESS_PER_LENGTH = 2e9
+
+_REG = "exudyn_hydro"
+
+
+def registry(mbs):
+    """The package's per-mbs dictionary (``mbs.sys['exudyn_hydro']``)."""
+    return mbs.sys.setdefault(_REG, {})
+
+
+def smooth_penalty(d, k, delta):
+    """C1 penalty force (N) and its slope (N/m) for a penetration d (m).
+
+    0 for d <= 0, k d^2 / (2 delta) for 0 < d < delta, k (d - delta / 2) beyond: the force
+    and its first derivative are continuous (a kinked penalty stalls Newton).
+    """
+    if d <= 0.0:
+        return 0.0, 0.0
+    if d < delta:
+        return 0.5 * k * d * d / delta, k * d / delta
+    return k * (d - 0.5 * delta), k
+
+
+def edge_contact(kin, f, clearance, half_length, k, delta):
+    """Add the solid-contact loads on the journal to f[0:4] (Fx, Fy, Mx, My).
+
+    The journal axis is tested at the two film edges z = -+L/2, where its centre sits at
+    (ex + z phi_y, ey - z phi_x); each edge carries half the stiffness k (N/m) against the
+    penetration |e(z)| - c. A force F at axial position z gives the moments
+    (Mx, My) = (-z Fy, z Fx).
+    """
+    ex, ey, px, py = kin[0], kin[1], kin[2], kin[3]
+    for z in (-half_length, half_length):
+        x = ex + z * py
+        y = ey - z * px
+        r = math.hypot(x, y)
+        if r <= clearance:
+            continue
+        fn, _ = smooth_penalty(r - clearance, 0.5 * k, delta)
+        fx = -fn * x / r
+        fy = -fn * y / r
+        f[0] += fx
+        f[1] += fy
+        f[2] -= z * fy
+        f[3] += z * fx
+
+
+def set_supply_pressure(film, gauge_pressure):
+    """Hold every supply cell of a JournalFilm at ``gauge_pressure`` (Pa) and reset its
+    history (the features' own pressures are overridden)."""
+    fed = film._fixed >= 0
+    p = film.p_ambient + float(gauge_pressure)
+    if p <= 0:
+        raise ValueError(f"supply pressure must be > 0 Pa absolute, got gauge "
+                         f"{gauge_pressure!r} Pa")
+    film._pfix[fed] = p
+    film.reset()
+
+
+class Coupling:
+    """Base: history bookkeeping, counters and error context shared by all films."""
+
+    kind = "film"
+
+    def __init__(self, model, name, dofs):
+        self.model = model
+        self.name = name
+        self.dofs = np.asarray(dofs, dtype=np.int64)
+        self.n_local = self.dofs.size
+        self._f = np.zeros(self.n_local)
+        self._t_commit = -math.inf
+        self._last_is_base = False
+        self.n_solves = 0           #: film evaluations so far (base and Jacobian)
+        self.n_base = 0             #: base evaluations (force calls)
+        self.n_jacobian = 0         #: Jacobian evaluations
+        self.solve_time = 0.0       #: wall time spent in film solves (s)
+        self.error = None
+
+    # -- subclass interface -------------------------------------------------------
+    def _solve(self, dt):           # solve at self._kin; returns the raw output vector
+        raise NotImplementedError
+
+    def _commit_films(self):
+        raise NotImplementedError
+
+    # -- helpers ----------------------------------------------------------------------
+    def dt(self, t):
+        """Time since the last commit (s); inf (steady film) when none precedes t."""
+        d = t - self._t_commit
+        return d if d > 0.0 else math.inf
+
+    def _timed_solve(self, t, dt):
+        t0 = time.perf_counter()
+        try:
+            out = self._solve(dt)
+        except FilmConvergenceError as e:
+            msg = self._fail_message(t, e)
+            self.error = msg
+            registry(self.model.mbs)["filmError"] = msg
+            raise FilmConvergenceError(msg, e.update, e.residual, e.iterations) from e
+        except ValueError as e:
+            msg = self._fail_message(t, e)
+            self.error = msg
+            registry(self.model.mbs)["filmError"] = msg
+            raise FloatingPointError(msg) from e
+        self.solve_time += time.perf_counter() - t0
+        self.n_solves += 1
+        return out
+
+    def _fail_message(self, t, e):
+        return (f"exudyn_hydro: bearing '{self.name}' ({self.kind}) failed at t = {t:.9g} s "
+                f"(Omega = {self.model.speed_profile.omega(t):.6g} rad/s): {e}; "
+                f"kinematics {self.kinematics_text()}")
+
+    def kinematics_text(self):
+        return np.array2string(self._kin, precision=4)
+
+    def post_step(self, mbs, t):
+        """Commit at the accepted step: the last base evaluation is the accepted state (the
+        Newton loop ends with a residual evaluation there); if finite-difference solves came
+        after it, re-solve the base state first."""
+        if not self._last_is_base:
+            self._kin[:] = self._kin_base
+            self._timed_solve(t, self.dt(t))
+        self._commit_films()
+        self._t_commit = t
+        self._last_is_base = True
+        return True
+
+    def get_state(self):
+        return {"t_commit": self._t_commit, "films": [f.get_state() for f in self.films()]}
+
+    def set_state(self, state):
+        self._t_commit = state["t_commit"]
+        for f, s in zip(self.films(), state["films"]):
+            f.set_state(s)
+
+    def films(self):
+        return ()
+
+
+class JournalCoupling(Coupling):
+    """A JournalFilm between local coordinate sets; see the module docstring.
+
+    Parameters
+    ----------
+    model : RotorModel
+    film : JournalFilm
+    name : str
+    dofs : int array, object-local dof indices the film acts on
+    A : (4, n_local) float, relative kinematics = A @ q[dofs]
+    journal_spin : 'rotor' (Omega(t) of the speed profile), None (at rest) or the local
+        index of the journal's spin coordinate
+    bore_spin : None (at rest) or the local index of the bore's spin coordinate (its value
+        is the bore angle phi_bore, its rate omega_bore)
+    contact_stiffness : float (N/m), 0 for none
+    """
+
+    kind = "journal film"
+
+    def __init__(self, model, film, name, dofs, A, journal_spin="rotor", bore_spin=None,
+                 contact_stiffness=0.0):
+        super().__init__(model, name, dofs)
+        self.film = film
+        self.A = np.ascontiguousarray(A, dtype=float)
+        n = self.n_local
+        self.journal_spin = journal_spin
+        self._sj = journal_spin if isinstance(journal_spin, (int, np.integer)) else -1
+        self._sb = bore_spin if bore_spin is not None else -1
+        self._rotor_spin = journal_spin == "rotor"
+        self.B = np.zeros((n, 6))
+        self.B[:, :4] = self.A.T
+        if self._sj >= 0:
+            self.B[self._sj, 4] = 1.0
+        if self._sb >= 0:
+            self.B[self._sb, 5] = 1.0
+        g = film.geometry
+        self.clearance = g.clearance
+        self.half_length = 0.5 * g.length
+        self.contact_stiffness = float(contact_stiffness)
+        self.contact_delta = CONTACT_SMOOTHING * g.clearance
+        self._kin = np.zeros(11)
+        self._kin_base = np.zeros(11)
+        self._frel = np.zeros(6)
+        self._ql = np.zeros(n)
+        self._vl = np.zeros(n)
+
+    def films(self):
+        return (self.film,)
+
+    def _commit_films(self):
+        self.film.commit()
+
+    def _solve(self, dt):
+        return self.film.solve_kin(self._kin, dt)
+
+    def _set_kin(self, t, q, q_t):
+        ql, vl, kin = self._ql, self._vl, self._kin
+        np.take(q, self.dofs, out=ql)
+        np.take(q_t, self.dofs, out=vl)
+        np.dot(self.A, ql, out=kin[0:4])
+        np.dot(self.A, vl, out=kin[4:8])
+        if self._rotor_spin:
+            kin[8] = self.model.speed_profile.omega(t)
+        elif self._sj >= 0:
+            kin[8] = vl[self._sj]
+        else:
+            kin[8] = 0.0
+        if self._sb >= 0:
+            kin[9] = vl[self._sb]
+            kin[10] = ql[self._sb]
+        else:
+            kin[9] = kin[10] = 0.0
+
+    def _loads(self, t, dt):
+        """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb)."""
+        out = self._timed_solve(t, dt)
+        fr = self._frel
+        fr[:] = out[0:6]
+        if self.contact_stiffness > 0.0:
+            edge_contact(self._kin, fr, self.clearance, self.half_length,
+                         self.contact_stiffness, self.contact_delta)
+        return fr
+
+    def force(self, t, q, q_t):
+        self._set_kin(t, q, q_t)
+        fr = self._loads(t, self.dt(t))
+        self._kin_base[:] = self._kin
+        self._last_is_base = True
+        self.n_base += 1
+        np.dot(self.B, fr, out=self._f)
+        return self.dofs, self._f
+
+    def jacobian(self, t, q, q_t):
+        """(dofs, df/dq, df/dq_t) by central differences in the relative variables."""
+        self.n_jacobian += 1
+        self._set_kin(t, q, q_t)
+        dt = self.dt(t)
+        kin = self._kin
+        k0 = kin.copy()
+        c, hl = self.clearance, self.half_length
+        hx = POSITION_STEP * c
+        v = math.hypot(k0[4], k0[5])
+        hv = VELOCITY_STEP * max(v, VELOCITY_FLOOR)
+        steps = (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl)
+        D = np.empty((6, 8))
+        for j in range(8):
+            kin[:] = k0
+            kin[j] += steps[j]
+            fp = self._loads(t, dt).copy()
+            kin[j] -= 2.0 * steps[j]
+            fm = self._loads(t, dt)
+            D[:, j] = (fp - fm) / (2.0 * steps[j])
+        Jq = self.B @ D[:, :4] @ self.A
+        Jv = self.B @ D[:, 4:] @ self.A
+        for s, ik in ((self._sj, 8), (self._sb, 9)):
+            if s < 0:
+                continue
+            hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
+            kin[:] = k0
+            kin[ik] += hs
+            fp = self._loads(t, dt).copy()
+            kin[ik] -= 2.0 * hs
+            fm = self._loads(t, dt)
+            Jv[:, s] += self.B @ ((fp - fm) / (2.0 * hs))
+        kin[:] = k0
+        self._last_is_base = False
+        return self.dofs, Jq, Jv
+
+    def outputs(self):
+        """Film outputs of the last base evaluation (SI): journal relative to bore."""
+        o = self.film.out
+        k = self._kin_base
+        e = math.hypot(k[0], k[1])
+        return {"ex": float(k[0]), "ey": float(k[1]), "eccentricity": e / self.clearance,
+                "Fx": float(o[0]), "Fy": float(o[1]), "Mx": float(o[2]), "My": float(o[3]),
+                "torque_journal": float(o[4]), "torque_bore": float(o[5]),
+                "h_min": float(o[8]), "p_max": float(o[6]), "contact": bool(o[9])}
+
+
+class ThrustCoupling(Coupling):
+    """A DoubleActingThrustBearing between a station's (uz, phi_x, phi_y) and ground.
+
+    Runner tilts equal the rotor tilts: a runner-face point at (r cos p, r sin p) moves by
+    r (phi_x sin p - phi_y cos p) along z, which is the thrust film's tilt convention.
+    """
+
+    kind = "double-acting thrust bearing"
+
+    def __init__(self, model, bearing, name, dofs):
+        super().__init__(model, name, dofs)
+        self.bearing = bearing
+        self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
+        self._kin_base = np.zeros(7)
+        self._fl = np.zeros(3)
+        self._ql = np.zeros(3)
+        self._vl = np.zeros(3)
+        r = bearing.turbine.geometry.r_out
+        self._scale = (bearing.total_clearance, r)
+
+    def films(self):
+        return (self.bearing.compressor, self.bearing.turbine)
+
+    def _commit_films(self):
+        self.bearing.commit()
+
+    def _solve(self, dt):
+        k = self._kin
+        return self.bearing.solve_kin(k[0], k[1], k[2], k[3], k[4], k[5], k[6], 0.0, dt)
+
+    def _set_kin(self, t, q, q_t):
+        np.take(q, self.dofs, out=self._ql)
+        np.take(q_t, self.dofs, out=self._vl)
+        k = self._kin
+        k[0:3] = self._ql       # dofs ordered uz, phi_x, phi_y
+        k[3:6] = self._vl
+        k[6] = self.model.speed_profile.omega(t)
+
+    def force(self, t, q, q_t):
+        self._set_kin(t, q, q_t)
+        out = self._timed_solve(t, self.dt(t))
+        self._kin_base[:] = self._kin
+        self._last_is_base = True
+        self.n_base += 1
+        self._f[:] = out[0:3]
+        return self.dofs, self._f
+
+    def jacobian(self, t, q, q_t):
+        self.n_jacobian += 1
+        self._set_kin(t, q, q_t)
+        dt = self.dt(t)
+        kin = self._kin
+        k0 = kin.copy()
+        s, r = self._scale
+        hx = POSITION_STEP * s
+        hv = VELOCITY_STEP * max(abs(k0[3]), VELOCITY_FLOOR)
+        steps = (hx, hx / r, hx / r, hv, hv / r, hv / r)
+        D = np.empty((3, 6))
+        for j in range(6):
+            kin[:] = k0
+            kin[j] += steps[j]
+            fp = self._timed_solve(t, dt)[0:3].copy()
+            kin[j] -= 2.0 * steps[j]
+            fm = self._timed_solve(t, dt)[0:3]
+            D[:, j] = (fp - fm) / (2.0 * steps[j])
+        kin[:] = k0
+        self._last_is_base = False
+        return self.dofs, D[:, :3], D[:, 3:]
+
+    def outputs(self):
+        o = self.bearing.out
+        k = self._kin_base
+        return {"uz": float(k[0]), "tilt_x": float(k[1]), "tilt_y": float(k[2]),
+                "Fz": float(o[0]), "Mx": float(o[1]), "My": float(o[2]),
+                "torque": float(o[3]), "h_min": float(o[4]),
+                "p_max": float(max(self.bearing.compressor.out[5],
+                                   self.bearing.turbine.out[5])),
+                "contact": bool(self.bearing.compressor.out[8] or
+                                self.bearing.turbine.out[8])}
