@@ -30,6 +30,13 @@ from .reynolds import _own_slope_coefficient, _sum_conductance, _apply_update
 #: plain correction is too small; 1.6 halved the iterations on 64x16 journal films
 #: (1.0: 26, 1.3: 17, 1.6: 9-10, 1.9: 9-11 warm-started, full film).
 OVER = 1.6
+#: Line sweeps per level going down / coming up the V-cycle, and on the coarsest grid.
+#: V(1,0) with 4 coarsest sweeps needed the same iterations as V(1,1) on 64x16 journal
+#: films (full film 9-10, two-phase 12 warm) at half the smoothing cost; V(0,1) or 2
+#: coarsest sweeps cost one or two more iterations.
+PRE_SWEEPS = 1
+POST_SWEEPS = 0
+COARSE_SWEEPS = 4
 
 
 def plan_levels(n1, n2, min_cells=16):
@@ -275,13 +282,15 @@ def v_cycle(nl, m1, m2, off, ratio, A, wl, wm, coarse_sweeps):
     for k in range(o, off[1]):
         A[6, k] = 0.0
     for lv in range(nl - 1):
-        _line_sweeps(lv, m1, m2, off, A, wl, wm)
+        for s in range(PRE_SWEEPS):
+            _line_sweeps(lv, m1, m2, off, A, wl, wm)
         _residual_restrict(lv, m1, m2, off, ratio, A)
     for s in range(coarse_sweeps):
         _line_sweeps(nl - 1, m1, m2, off, A, wl, wm)
     for lv in range(nl - 2, -1, -1):
         _prolong(lv, m1, m2, off, ratio, A)
-        _line_sweeps(lv, m1, m2, off, A, wl, wm)
+        for s in range(POST_SWEEPS):
+            _line_sweeps(lv, m1, m2, off, A, wl, wm)
 
 
 @jit
@@ -424,7 +433,7 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
             if ACT[kc] == 0.0 or not _takes_correction(fixed, F, i, j, two_phase):
                 continue
             B[kc] -= R[i, j]
-    v_cycle(nl, m1, m2, off, ratio, A, wl, wm, 4)
+    v_cycle(nl, m1, m2, off, ratio, A, wl, wm, COARSE_SWEEPS)
     X = A[6]
     big = 0.0
     for i in range(n1):

@@ -1,0 +1,803 @@
+"""Run-up driver: static equilibrium, generalized-alpha run-up, result file, checkpoints.
+
+One :class:`RunUp` drives a rotor built with :func:`exudyn_hydro.elements.CreateRotor` (and
+any bearings on it) through its speed profile:
+
+1. **Validation before the run** (``ValueError``): the speed profile gives finite Omega,
+   dOmega/dt and angle over the whole run; the solver is implicit (explicit solvers need
+   ~25x smaller steps with films and report NaN states as success); one Exudyn thread (two
+   hung with Python user functions); step, end time, output and checkpoint periods positive
+   and consistent.
+2. **Static equilibrium** (``mbs.SolveStatic``, tolerances 1e-6, one load step, no load
+   factor) from a guess with the journals low in their clearance (``uy = -staticGuess * c``
+   at every rotor station, c the smallest journal clearance), at Omega(t0); the result becomes
+   the initial state, plus an optional velocity perturbation. From zero the static solve of
+   a floating ring fails (its outer squeeze film has no static stiffness), hence the guess.
+3. **The run** in segments that end at the checkpoint times. Every segment is one
+   ``mbs.SolveDynamic`` (generalized-alpha, modified Newton, relative and absolute tolerance
+   1e-6; the rotor's pre-step asks for a Jacobian update when Omega moved by > 1 %). Exudyn
+   writes its restart file (``solution.restart``) at the segment end; the driver stores that
+   text together with every film's committed state (``get_state()``), any bearing's own
+   ``get_state()``, the recorder position (rows written, next output time) and the Python-side
+   rotor state in one ``<result>.checkpoint.npz`` (written to a temporary file, then
+   ``os.replace``: a crash leaves the previous checkpoint intact). The next segment starts
+   from that restart file (``continueIfAvailable``) -- the same path that :meth:`RunUp.run`
+   with ``resume=True`` takes after an interruption, so a resumed run is the uninterrupted
+   one.
+4. **Recording** in a post-step function: every ``outputPeriod`` a row with time, speed,
+   the chosen stations' coordinates and each bearing's ``outputs()`` (column names as in
+   :mod:`exudyn_hydro.post.results`), appended to a :class:`~exudyn_hydro.post.ResultWriter`.
+5. **Progress** on stderr: one line updated in place (``\\r``) with simulated time, speed,
+   per cent done, wall time and time left (extrapolated from the rate of the run so far).
+6. **Failure**: an exception inside a force function or a solver failure ends the run with a
+   :class:`RunUpError` that says at what time (the last accepted step and the failing step),
+   in which film (the film whose last solve did not converge, or whose output is not
+   finite, or the one named in the exception) and why; the result set is closed with status
+   ``"failed"`` and the same information (it stays readable with ``read_results``).
+
+Bearings are passed as a dict ``name -> items`` (what ``CreateJournalBearing`` and friends
+return, with an object under ``'bearing'``) or directly as objects; an object contributes
+
+* ``outputs()`` -> dict of floats (or a dict of such dicts per film), recorded as
+  ``<name>.<key>`` (or ``<name>.<film>.<key>``);
+* its films, found as ``films`` (dict or sequence), or attributes ``film``, ``inner``,
+  ``outer``, ``innerFilm``, ``outerFilm``, ``inner_film``, ``outer_film``, ``thrust``,
+  ``compressor``, ``turbine`` that hold film solvers (anything with ``get_state`` /
+  ``set_state`` / ``commit``); their clearances go into the metadata;
+* optionally its own ``get_state()`` / ``set_state(state)`` (dict of arrays) for checkpoints.
+"""
+from __future__ import annotations
+
+import io
+import math
+import os
+import sys
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import exudyn as exu
+
+from .elements.rotor import RotorModel, AddStepFunction, RotorSimulationSettings
+from .post.results import ResultWriter, result_paths
+from .rotor.speed import check_speed_profile
+from .rotor.timoshenko import DOFS_PER_NODE
+
+__all__ = ["RunUp", "RunUpSettings", "RunUpError", "collect_films"]
+
+_IMPLICIT = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
+_STATION_KEYS = ("ux", "uy", "phix", "phiy", "uz")
+_STATION_UNITS = ("m", "m", "rad", "rad", "m")
+_OUTPUT_UNITS = {"eps": "1", "ex": "m", "ey": "m", "Fx": "N", "Fy": "N", "Fz": "N",
+                 "Mx": "N m", "My": "N m", "hmin": "m", "pmax": "Pa", "torque": "N m",
+                 "contact": "1", "ux": "m", "uy": "m", "omega": "rad/s"}
+_FILM_ATTRS = ("film", "coupling", "bearing", "inner", "outer", "innerFilm", "outerFilm",
+               "inner_film", "outer_film", "thrust", "compressor", "turbine")
+_SAME_PREFIX = ("film", "coupling", "bearing")
+#: Tolerance (s) on the time of an Exudyn restart file against the checkpoint time: the
+#: solver accumulates t by repeated addition of h (drift ~1e-14 s over 1e4 steps).
+_TIME_SLACK = 1e-9
+
+
+class RunUpError(RuntimeError):
+    """A run-up that stopped: ``time`` (last accepted step, s), ``step_time`` (the failing
+    step, s), ``film`` (name or None), ``reason`` (str), ``results`` (path of the set)."""
+
+    def __init__(self, message, time=None, step_time=None, film=None, reason=None,
+                 results=None):
+        super().__init__(message)
+        self.time = time
+        self.step_time = step_time
+        self.film = film
+        self.reason = reason
+        self.results = results
+
+
+@dataclass
+class RunUpSettings:
+    """Settings of a run-up (SI units; camelCase like the other Exudyn-facing calls).
+
+    Parameters
+    ----------
+    endTime : float or None
+        End of the run (s); None: the end of the speed profile's ramp
+        (``start_time + duration``).
+    stepSize : float
+        Constant generalized-alpha step (s). The notes: 1 % orbit error at 50 steps per
+        revolution, 0.2 % at 100.
+    outputPeriod : float or None
+        Time between written rows (s), a multiple of the step in effect; None: every step.
+    checkpointPeriod : float or None
+        Simulated time between checkpoints (s); None: one segment, no checkpoint.
+    resultPath : str or Path
+        Stem of the result set (``<stem>.json``, ``<stem>.f64``); the checkpoint is
+        ``<stem>.checkpoint.npz`` and Exudyn's working restart file ``<stem>.restart.txt``.
+    overwrite : bool
+        Replace an existing result set at a fresh start (False: an error).
+    staticEquilibrium : bool
+        Solve the static equilibrium at Omega(t0) first (True) or start from the coordinates
+        given to ``CreateRotor``.
+    staticGuess : float
+        Initial guess of the static solve: every rotor station at uy = -staticGuess * c,
+        with c the smallest journal clearance found among the bearings (0: start at zero).
+    perturbation : dict or None
+        ``{station: (vx, vy)}`` (m/s) added to the initial velocities after the static
+        solve: a kick that starts free whirl (e.g. to watch its growth or decay).
+    spectralRadius : float
+        Generalized-alpha rho_inf (0.9: little numerical damping, robust).
+    newtonTolerance : float
+        Relative and absolute Newton tolerance (1e-6: < 1e-7 change of results, the
+        defaults are too strict for film forces).
+    solverType : exudyn.DynamicSolverType
+        Must be implicit (GeneralizedAlpha or TrapezoidalIndex2).
+    numberOfThreads : int
+        Exudyn threads; must be 1.
+    progress : bool
+        Show a progress line on stderr.
+    progressInterval : float
+        Wall-clock seconds between progress updates.
+    metadata : dict
+        Extra metadata for the result header (``model``, ``bearing_model``, ...).
+    stationDofs : sequence of str
+        Which station coordinates to record, of ``ux, uy, phix, phiy, uz``.
+    """
+
+    endTime: float | None = None
+    stepSize: float = 5e-6
+    outputPeriod: float | None = None
+    checkpointPeriod: float | None = None
+    resultPath: str | Path = "results/runup"
+    overwrite: bool = True
+    staticEquilibrium: bool = True
+    staticGuess: float = 0.5
+    perturbation: dict | None = None
+    spectralRadius: float = 0.9
+    newtonTolerance: float = 1e-6
+    solverType: object = exu.DynamicSolverType.GeneralizedAlpha
+    numberOfThreads: int = 1
+    progress: bool = True
+    progressInterval: float = 2.0
+    metadata: dict = field(default_factory=dict)
+    stationDofs: tuple = ("ux", "uy")
+
+
+# ------------------------------------------------------------------------------ films
+def _is_film(obj):
+    return all(callable(getattr(obj, m, None)) for m in ("get_state", "set_state", "commit"))
+
+
+def collect_films(obj, prefix):
+    """Films of a bearing object as ``{name: film}`` (see the module docstring)."""
+    if _is_film(obj) and not hasattr(obj, "outputs"):
+        return {prefix: obj}
+    found = {}
+    films = getattr(obj, "films", None)
+    if isinstance(films, dict):
+        for k, f in films.items():
+            found.update(collect_films(f, f"{prefix}.{k}"))
+    elif isinstance(films, (list, tuple)):
+        for k, f in enumerate(films):
+            found.update(collect_films(f, f"{prefix}.{k}"))
+    else:
+        for a in _FILM_ATTRS:
+            f = getattr(obj, a, None)
+            if f is None or f is obj or callable(f):
+                continue
+            if _is_film(f) or hasattr(f, "compressor") or hasattr(f, "film"):
+                found.update(collect_films(f, prefix if a in _SAME_PREFIX else f"{prefix}.{a}"))
+    if not found and _is_film(obj):
+        found[prefix] = obj
+    return found
+
+
+def _clearance(film):
+    for attr in ("geometry", "geo"):
+        g = getattr(film, attr, None)
+        c = getattr(g, "clearance", None)
+        if isinstance(c, (int, float)) and c > 0:
+            return float(c)
+    c = getattr(film, "total_clearance", None)
+    return float(c) if isinstance(c, (int, float)) and c > 0 else None
+
+
+def _flatten(prefix, d, out):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            _flatten(f"{prefix}.{k}", v, out)
+        else:
+            out[f"{prefix}.{_column_key(k)}"] = v
+    return out
+
+
+def _pack(prefix, state, out):
+    """Flatten a nested state (dicts, lists, arrays, numbers) into npz keys ``prefix/key``;
+    list items get the keys ``#0``, ``#1``, ..."""
+    items = state.items() if isinstance(state, dict) else \
+        ((f"#{i}", v) for i, v in enumerate(state))
+    for k, v in items:
+        if isinstance(v, (dict, list, tuple)):
+            _pack(f"{prefix}/{k}", v, out)
+        else:
+            out[f"{prefix}/{k}"] = np.asarray(v)
+    return out
+
+
+def _listify(node):
+    if isinstance(node, dict):
+        node = {k: _listify(v) for k, v in node.items()}
+        if node and all(k.startswith("#") for k in node):
+            return [node[f"#{i}"] for i in range(len(node))]
+    return node
+
+
+def _unpack(prefix, data):
+    state = {}
+    p = prefix + "/"
+    for key in data.files:
+        if key.startswith(p):
+            node = state
+            parts = key[len(p):].split("/")
+            for part in parts[:-1]:
+                node = node.setdefault(part, {})
+            v = data[key]
+            node[parts[-1]] = v.item() if v.ndim == 0 else v
+    return _listify(state)
+
+
+#: Output keys of the bearing elements -> the result-file convention (post/results.py).
+_RENAME = {"eccentricity": "eps", "h_min": "hmin", "p_max": "pmax",
+           "torque_journal": "torque", "ring_x": "ring.ux", "ring_y": "ring.uy",
+           "ring_phi_x": "ring.phix", "ring_phi_y": "ring.phiy", "ring_omega": "ring.omega"}
+
+
+def _column_key(key):
+    """``inner_h_min`` -> ``inner.hmin`` (film outputs of ring bearings), ``h_min`` -> ``hmin``."""
+    for pre in ("inner_", "outer_"):
+        if key.startswith(pre):
+            return pre[:-1] + "." + _RENAME.get(key[len(pre):], key[len(pre):])
+    return _RENAME.get(key, key)
+
+
+def _restart_time(text):
+    for line in text.splitlines():
+        if line.startswith("time="):
+            return float(line[5:])
+    raise ValueError("Exudyn restart file without a 'time=' line")
+
+
+# ------------------------------------------------------------------------------ driver
+class RunUp:
+    """Run a rotor model through its speed profile (see the module docstring).
+
+    Parameters
+    ----------
+    mbs : exudyn MainSystem holding the rotor (assembled here if needed).
+    rotorItems : dict returned by ``CreateRotor(mbs, ...)``.
+    settings : RunUpSettings
+    stations : dict name -> station index, or a sequence of station indices (named
+        ``s<i>``); the coordinates recorded per station are ``settings.stationDofs``.
+    bearings : dict name -> bearing items (with ``'bearing'``) or bearing object.
+    films : dict name -> extra film solvers to checkpoint (e.g. films inside your own
+        force hooks); their clearances go into the metadata.
+    """
+
+    def __init__(self, mbs, rotorItems, settings=None, stations=(), bearings=None, films=None):
+        model = rotorItems.get("model") if isinstance(rotorItems, dict) else None
+        if not isinstance(model, RotorModel) or model.mbs is not mbs:
+            raise ValueError("rotorItems must be the dict that CreateRotor(mbs, ...) returned "
+                             "for this mbs")
+        self.mbs = mbs
+        self.items = rotorItems
+        self.model = model
+        self.settings = settings if settings is not None else RunUpSettings()
+        if not isinstance(self.settings, RunUpSettings):
+            raise ValueError(f"settings must be a RunUpSettings, got {type(settings).__name__}")
+        n = model.rotor.n_nodes
+        if isinstance(stations, dict):
+            st = dict(stations)
+        else:
+            st = {f"s{int(i)}": i for i in stations}
+        for name, i in st.items():
+            if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < n:
+                raise ValueError(f"station {name!r}: {i!r} is not a rotor station (0..{n - 1})")
+        self.stations = st
+        self.bearings = {}
+        for name, b in (bearings or {}).items():
+            obj = b.get("bearing") if isinstance(b, dict) else b
+            if obj is None or not callable(getattr(obj, "outputs", None)):
+                raise ValueError(f"bearing {name!r} has no object with outputs() (pass the "
+                                 f"dict that Create...Bearing returned, or the object)")
+            self.bearings[str(name)] = obj
+        self.films = {}
+        for name, obj in self.bearings.items():
+            self.films.update(collect_films(obj, name))
+        # checkpoint state: a bearing's own get_state/set_state (film fields plus its commit
+        # time), else its films one by one
+        self._state_bearings = {n: b for n, b in self.bearings.items()
+                                if callable(getattr(b, "get_state", None))
+                                and callable(getattr(b, "set_state", None)) and not _is_film(b)}
+        self._state_films = {n: f for n, f in self.films.items()
+                             if n.split(".")[0] not in self._state_bearings}
+        for name, f in (films or {}).items():
+            if not _is_film(f):
+                raise ValueError(f"films[{name!r}] has no get_state/set_state/commit")
+            self.films[str(name)] = f
+            self._state_films[str(name)] = f
+        stem = result_paths(self.settings.resultPath)[0].with_suffix("")
+        self.result_stem = stem
+        self.checkpoint_path = stem.with_name(stem.name + ".checkpoint.npz")
+        self.restart_path = stem.with_name(stem.name + ".restart.txt")
+        self.writer = None
+        self.columns = None
+        self._installed = False
+        self._t_last = None          # last accepted step time
+        self._t_next_out = None
+        self._wall0 = None
+        self._wall_last = 0.0
+        self._t_start_run = 0.0
+        self.timings = {}
+
+    # ---------------------------------------------------------------- validation
+    def _times(self):
+        s = self.settings
+        sp = self.model.speed_profile
+        t_end = s.endTime
+        if t_end is None:
+            d = getattr(sp, "duration", None)
+            if d is None:
+                raise ValueError("settings.endTime is None and the speed profile has no "
+                                 "duration; give endTime (s)")
+            t_end = float(getattr(sp, "start_time", 0.0)) + float(d)
+        return float(t_end)
+
+    def validate(self):
+        """Check the settings and the speed profile before anything runs (ValueError)."""
+        s = self.settings
+        if s.solverType not in _IMPLICIT:
+            raise ValueError(f"solverType must be implicit (GeneralizedAlpha or "
+                             f"TrapezoidalIndex2): explicit solvers need steps ~25x smaller "
+                             f"with bearing films and report NaN states as success; got "
+                             f"{s.solverType}")
+        if s.numberOfThreads != 1:
+            raise ValueError(f"numberOfThreads must be 1 with Python user functions (2 "
+                             f"threads hung); parallelise inside numba instead; got "
+                             f"{s.numberOfThreads!r}")
+        for name in ("stepSize",):
+            v = getattr(s, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0 (s), got {v!r}")
+        t_end = self._times()
+        if not (math.isfinite(t_end) and t_end > 0):
+            raise ValueError(f"endTime must be a finite number > 0 (s), got {t_end!r}")
+        if s.stepSize > t_end:
+            raise ValueError(f"stepSize {s.stepSize!r} s exceeds endTime {t_end!r} s")
+        for name in ("outputPeriod", "checkpointPeriod"):
+            v = getattr(s, name)
+            if v is not None and not (isinstance(v, (int, float)) and math.isfinite(v)
+                                      and v >= s.stepSize):
+                raise ValueError(f"{name} must be None or a finite number >= stepSize "
+                                 f"({s.stepSize} s), got {v!r}")
+        if not (isinstance(s.staticGuess, (int, float)) and 0.0 <= s.staticGuess < 1.0):
+            raise ValueError(f"staticGuess must lie in [0, 1) (of the clearance), got "
+                             f"{s.staticGuess!r}")
+        sp = self.model.speed_profile
+        check_speed_profile(sp)
+        for t in np.linspace(0.0, t_end, 257):
+            for m in ("omega", "acceleration", "angle"):
+                v = getattr(sp, m)(float(t))
+                if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v)):
+                    raise ValueError(f"speed profile {m}({t:.6g}) is not finite: {v!r}")
+        if s.perturbation is not None:
+            for st, v in dict(s.perturbation).items():
+                self.model.station_dofs(st)
+                a = np.asarray(v, dtype=float)
+                if a.shape != (2,) or not np.all(np.isfinite(a)):
+                    raise ValueError(f"perturbation[{st}] must be (vx, vy) finite (m/s), "
+                                     f"got {v!r}")
+        return t_end
+
+    # ---------------------------------------------------------------- set-up
+    def _columns(self):
+        cols, units = ["t", "omega"], ["s", "rad/s"]
+        self._station_sel = []
+        for name, i in self.stations.items():
+            for key in self.settings.stationDofs:
+                if key not in _STATION_KEYS:
+                    raise ValueError(f"stationDofs: {key!r} is not one of {_STATION_KEYS}")
+                k = _STATION_KEYS.index(key)
+                cols.append(f"{name}.{key}")
+                units.append(_STATION_UNITS[k])
+                self._station_sel.append((self.items["nodes"][i], k))
+        self._bearing_keys = {}
+        for name, b in self.bearings.items():
+            flat = _flatten(name, b.outputs(), {})
+            self._bearing_keys[name] = list(flat)
+            for c in flat:
+                cols.append(c)
+                units.append(_OUTPUT_UNITS.get(c.rsplit(".", 1)[-1], ""))
+        return cols, units
+
+    def _metadata(self, t_end):
+        sp = self.model.speed_profile
+        films = {}
+        for name, f in self.films.items():
+            info = {"bearing": name.split(".")[0],
+                    "kind": "thrust" if "thrust" in type(f).__name__.lower() else "journal"}
+            c = _clearance(f)
+            if c is not None:
+                info["clearance"] = c
+            cav = getattr(f, "cavitation", None)
+            if cav is not None:
+                info["cavitation"] = str(cav)
+            films[name] = info
+        om = [abs(sp.omega(float(t))) for t in np.linspace(0.0, t_end, 257)]
+        s = self.settings
+        out_period = s.outputPeriod or s.stepSize
+        from . import __version__
+        meta = {"stations": list(self.stations), "station_index": dict(self.stations),
+                "bearings": list(self.bearings), "films": films,
+                "sample_rate": 1.0 / out_period, "omega_max": max(om),
+                "omega_start": sp.omega(0.0), "run_up_time": t_end,
+                "step_size": s.stepSize, "exudyn_hydro": __version__,
+                "exudyn": getattr(exu, "__version__", "")}
+        meta.update(s.metadata or {})
+        return meta
+
+    def _install(self):
+        if self._installed:
+            return
+        AddStepFunction(self.mbs, preStep=self._pre_step, postStep=self._post_step)
+        self._installed = True
+
+    def _min_clearance(self):
+        cs = [_clearance(f) for f in self.films.values()]
+        cs = [c for c in cs if c is not None]
+        return min(cs) if cs else 0.0
+
+    # ---------------------------------------------------------------- step functions
+    def _pre_step(self, mbs, t):
+        self._t_step = t
+        return True
+
+    def _post_step(self, mbs, t):
+        self._t_last = t
+        if self.writer is None:
+            return True
+        h = self.settings.stepSize
+        if t >= self._t_next_out - 1e-6 * h:
+            self._record(t)
+            per = self.settings.outputPeriod or h
+            # next multiple of the period after t (robust against drift of t)
+            self._t_next_out = (math.floor((t + 1e-6 * h) / per + 1e-9) + 1) * per
+        if self.settings.progress:
+            self._progress(t)
+        return True
+
+    def _row(self, t):
+        mbs = self.mbs
+        row = [t, self.model.speed_profile.omega(t)]
+        cache = {}
+        for node, k in self._station_sel:
+            q = cache.get(node)
+            if q is None:
+                q = cache[node] = mbs.GetNodeOutput(node, exu.OutputVariableType.Coordinates)
+            row.append(q[k])
+        for name, b in self.bearings.items():
+            flat = _flatten(name, b.outputs(), {})
+            row.extend(float(flat.get(c, math.nan)) for c in self._bearing_keys[name])
+        return row
+
+    def _record(self, t):
+        self.writer.append(self._row(t))
+
+    def _progress(self, t, final=False):
+        now = _time.perf_counter()
+        if not final and now - self._wall_last < self.settings.progressInterval:
+            return
+        self._wall_last = now
+        t_end = self._t_end
+        done = (t - self._t_start_run) / max(t_end - self._t_start_run, 1e-300)
+        wall = now - self._wall0
+        left = wall * (1.0 - done) / done if done > 0 else math.inf
+        om = self.model.speed_profile.omega(t)
+        msg = (f"\rrun-up t = {t:.5f} / {t_end:.5f} s  Omega = {om * 30 / math.pi:8.0f} rpm  "
+               f"{100 * t / t_end:5.1f} %  elapsed {_fmt(wall)}  left {_fmt(left)}   ")
+        sys.stderr.write(msg + ("\n" if final else ""))
+        sys.stderr.flush()
+
+    # ---------------------------------------------------------------- static equilibrium
+    def _all_nodes(self):
+        nodes = list(getattr(self.model, "nodes", None) or self.items["nodes"])
+        return nodes
+
+    def _node_q(self, configuration=exu.ConfigurationType.Current):
+        return [np.array(self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
+                                                configuration=configuration))
+                for n in self._all_nodes()]
+
+    def _guess(self):
+        """Initial coordinates per node for the static solve: rings low in their housing,
+        every shaft station low in the clearance (inner plus outer for a ring bearing)."""
+        g = self.settings.staticGuess
+        q = self._node_q(exu.ConfigurationType.Initial)
+        if g <= 0:
+            return q
+        nodes = self._all_nodes()
+        station_nodes = set(self.items["nodes"])
+        drop = g * self._min_clearance()
+        for b in self.bearings.values():
+            ring_node = getattr(b, "node", None)
+            inner, outer = getattr(b, "inner", None), getattr(b, "outer", None)
+            if ring_node in nodes and inner is not None and outer is not None:
+                c_in = _clearance(getattr(inner, "film", inner)) or 0.0
+                c_out = _clearance(getattr(outer, "film", outer)) or 0.0
+                q[nodes.index(ring_node)][1] = -g * c_out
+                drop = max(drop, g * (c_in + c_out))
+        for i, n in enumerate(nodes):
+            if n in station_nodes:
+                q[i][1] = -drop
+        return q
+
+    def solve_static(self):
+        """Static equilibrium at Omega(0) from the guess; becomes the initial state."""
+        mbs = self.mbs
+        model = self.model
+        s = self.settings
+        self._set_nodes(self._guess(), None)
+        ss = exu.SimulationSettings()
+        ss.staticSolver.newton.relativeTolerance = s.newtonTolerance
+        ss.staticSolver.newton.absoluteTolerance = s.newtonTolerance
+        ss.staticSolver.newton.useModifiedNewton = False
+        ss.staticSolver.useLoadFactor = False
+        ss.staticSolver.numberOfLoadSteps = 1
+        ss.staticSolver.verboseMode = 0
+        ss.solution.file.write = False
+        ss.parallel.numberOfThreads = 1
+        ss.show.computationTime = False
+        ss.show.statistics = False
+        t0 = _time.perf_counter()
+        try:
+            ok = mbs.SolveStatic(ss)
+        except Exception as e:  # user-function error: report like a run failure
+            film, why = self._diagnose(e)
+            raise RunUpError(f"static equilibrium failed" + (f" in film '{film}'" if film else "")
+                             + f": {why}", time=0.0, film=film, reason=why) from e
+        if not ok:
+            raise RunUpError("static equilibrium did not converge from the guess "
+                             f"(stations at uy = -{s.staticGuess} of the clearance); give a "
+                             "better guess (staticGuess) or initial coordinates",
+                             time=0.0, reason="SolveStatic failed")
+        self.timings["static"] = _time.perf_counter() - t0
+        q = self._node_q()
+        v = [np.zeros_like(x) for x in q]
+        if s.perturbation:
+            index = {n: i for i, n in enumerate(self._all_nodes())}
+            for st, dv in dict(s.perturbation).items():
+                i = index[self.items["nodes"][st]]
+                v[i][0] += dv[0]
+                v[i][1] += dv[1]
+        self._set_nodes(q, v)
+        # the films at the equilibrium itself (not a Jacobian perturbation), committed at t0
+        qa, va = model.coordinates(exu.ConfigurationType.Initial)
+        if model._forces:
+            model.rhs(0.0, qa, np.zeros_like(va))
+        for b in self.bearings.values():
+            for c in getattr(b, "couplings", ()):
+                c.post_step(mbs, 0.0)
+        for name, f in self.films.items():
+            if not any(getattr(b, "couplings", ()) for n, b in self.bearings.items()
+                       if name.split(".")[0] == n):
+                if getattr(f, "_solved", True):
+                    f.commit()
+        return q
+
+    def _set_nodes(self, q, v):
+        mbs = self.mbs
+        for i, n in enumerate(self._all_nodes()):
+            if q is not None:
+                mbs.SetNodeParameter(n, "initialCoordinates", [float(x) for x in q[i]])
+            if v is not None:
+                mbs.SetNodeParameter(n, "initialCoordinates_t", [float(x) for x in v[i]])
+        mbs.Assemble()
+
+    # ---------------------------------------------------------------- checkpoints
+    def _save_checkpoint(self, t):
+        text = self.restart_path.read_text()
+        t_file = _restart_time(text)
+        if abs(t_file - t) > _TIME_SLACK + 1e-6 * self.settings.stepSize:
+            raise RuntimeError(f"Exudyn's restart file is at t = {t_file!r} s, expected the "
+                               f"segment end {t!r} s")
+        self.writer.flush(fsync=True)
+        data = {"time": np.float64(t), "restart_text": np.array(text),
+                "n_rows": np.int64(self.writer.n_rows),
+                "next_output": np.float64(self._t_next_out),
+                "omega_jac": np.float64(np.nan if self.model._omega_jac is None
+                                        else self.model._omega_jac),
+                "film_names": np.array(sorted(self._state_films), dtype=str),
+                "bearing_names": np.array(sorted(self._state_bearings), dtype=str)}
+        for name, f in self._state_films.items():
+            _pack(f"film:{name}", f.get_state(), data)
+        for name, b in self._state_bearings.items():
+            _pack(f"bearing:{name}", b.get_state(), data)
+        tmp = self.checkpoint_path.with_name(self.checkpoint_path.name + ".tmp.npz")
+        np.savez(tmp, **data)
+        os.replace(tmp, self.checkpoint_path)
+
+    def _load_checkpoint(self):
+        with np.load(self.checkpoint_path, allow_pickle=False) as data:
+            names = sorted(str(n) for n in data["film_names"])
+            bnames = sorted(str(n) for n in data["bearing_names"])
+            if names != sorted(self._state_films) or bnames != sorted(self._state_bearings):
+                raise ValueError(f"checkpoint {self.checkpoint_path} holds films {names} and "
+                                 f"bearings {bnames}; the model has {sorted(self._state_films)}"
+                                 f" and {sorted(self._state_bearings)}: not the same model")
+            for name, f in self._state_films.items():
+                f.set_state(_unpack(f"film:{name}", data))
+            for name, b in self._state_bearings.items():
+                b.set_state(_unpack(f"bearing:{name}", data))
+            self.restart_path.write_text(str(data["restart_text"]))
+            oj = float(data["omega_jac"])
+            self.model._omega_jac = None if math.isnan(oj) else oj
+            return float(data["time"]), float(data["next_output"])
+
+    # ---------------------------------------------------------------- run
+    def run(self, resume=False, stopAfter=None):
+        """Static equilibrium (fresh start) and the run-up; returns the result stem (Path).
+
+        ``resume``: continue from ``<stem>.checkpoint.npz`` if it exists (the model must be
+        built again the same way; static equilibrium is skipped), else start fresh.
+        ``stopAfter`` (s): stop after the first checkpoint at or beyond this time, as if
+        the run were interrupted there (the result set stays ``"running"``); for tests and
+        for splitting a long run over several jobs.
+        """
+        t_end = self.validate()
+        self._t_end = t_end
+        s = self.settings
+        mbs = self.mbs
+        if not mbs.systemIsConsistent:
+            mbs.Assemble()
+        self._install()
+        resuming = bool(resume) and self.checkpoint_path.exists()
+        cols, units = self._columns()
+        self.columns = cols
+        t0 = 0.0
+        if resuming:
+            t0, self._t_next_out = self._load_checkpoint()
+            self.writer = ResultWriter.reopen(self.result_stem, keep_until=t0 + 1e-6 * s.stepSize)
+            if list(self.writer.columns) != cols:
+                raise ValueError("the result set's columns differ from this model's: not the "
+                                 "same model")
+        else:
+            for p in (self.checkpoint_path, self.restart_path):
+                if p.exists():
+                    p.unlink()
+            if s.staticEquilibrium:
+                self.solve_static()
+            self.writer = ResultWriter(self.result_stem, cols, units, self._metadata(t_end),
+                                       overwrite=s.overwrite)
+            self._t_next_out = 0.0
+            self._record(0.0)
+            per = s.outputPeriod or s.stepSize
+            self._t_next_out = per
+        per_ck = s.checkpointPeriod
+        bounds = [t_end] if per_ck is None else \
+            [min(t_end, k * per_ck) for k in range(1, int(math.ceil(t_end / per_ck - 1e-9)) + 1)]
+        bounds = [b for b in bounds if b > t0 + 0.5 * s.stepSize]
+        self._wall0 = _time.perf_counter()
+        self._wall_last = 0.0
+        self._t_start_run = t0
+        self._t_last = t0
+        t_a = t0
+        first = not resuming
+        for t_b in bounds:
+            self._segment(t_a, t_b, continue_restart=not first)
+            first = False
+            if per_ck is not None:
+                self._save_checkpoint(t_b)
+            t_a = t_b
+            if stopAfter is not None and t_b >= stopAfter - 0.5 * s.stepSize and t_b < t_end:
+                self.writer.flush(fsync=True)
+                if s.progress:
+                    self._progress(t_b, final=True)
+                self.timings["run"] = _time.perf_counter() - self._wall0
+                return self.result_stem
+        if s.progress:
+            self._progress(t_end, final=True)
+        self.timings["run"] = _time.perf_counter() - self._wall0
+        self.writer.close("complete", wall_time=self.timings["run"],
+                          force_calls=self.model.force_calls)
+        return self.result_stem
+
+    def _segment(self, t_a, t_b, continue_restart):
+        s = self.settings
+        n = max(1, int(round((t_b - t_a) / s.stepSize)))
+        sim = RotorSimulationSettings(t_b, s.stepSize, spectralRadius=s.spectralRadius,
+                                      newtonTolerance=s.newtonTolerance)
+        ti = sim.timeIntegration
+        ti.startTime = float(t_a)
+        ti.endTime = float(t_b)
+        ti.numberOfSteps = n
+        ti.adaptiveStep = True
+        ti.verboseMode = 0
+        sim.solution.sensors.writePeriod = max(s.stepSize, t_b - t_a)
+        sim.solution.restart.write = True
+        sim.solution.restart.name = str(self.restart_path)
+        # one write at the segment end (the period is the segment length)
+        sim.solution.restart.writePeriod = float(t_b - t_a) * (1.0 - 1e-9)
+        sim.solution.restart.continueIfAvailable = bool(continue_restart)
+        sim.parallel.numberOfThreads = s.numberOfThreads
+        try:
+            ok = self.mbs.SolveDynamic(sim, solverType=s.solverType)
+            err = None
+        except Exception as e:  # a Python user function raised (exudyn ModelError)
+            ok, err = False, e
+        if not ok:
+            self._fail(err, t_b)
+        t_now = self.mbs.systemData.GetTime()
+        if abs(t_now - t_b) > _TIME_SLACK + 1e-6 * s.stepSize:
+            self._fail(None, t_b, reason=f"the solver stopped at t = {t_now:.9g} s before the "
+                                          f"segment end {t_b:.9g} s")
+
+    # ---------------------------------------------------------------- failure
+    def _diagnose(self, exc):
+        """(film name or None, reason) for an exception or a solver failure."""
+        text = "" if exc is None else str(exc)
+        # the original Python error is the line after 'USER FUNCTION ...':
+        lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+        reason = None
+        for i, ln in enumerate(lines):
+            if "USER FUNCTION" in ln and i + 1 < len(lines):
+                reason = lines[i + 1]
+                break
+        if reason is None:
+            reason = lines[0] if lines else "the Newton iteration did not converge (step " \
+                                            "size fell below the minimum)"
+        film = None
+        for name in self.films:              # named in the message
+            if f"'{name}'" in text or f'"{name}"' in text:
+                film = name
+                break
+        if film is None:
+            for name, f in self.films.items():   # last solve not converged / not finite
+                out = getattr(f, "out", None)
+                st = getattr(f, "_OUT_STATUS", None)
+                if out is None:
+                    continue
+                if (st is not None and getattr(f, "_solved", True) and out[st] != 1) \
+                        or not np.all(np.isfinite(out)):
+                    film = name
+                    break
+        return film, reason
+
+    def _fail(self, exc, t_b, reason=None):
+        film, why = self._diagnose(exc)
+        if reason is not None:
+            why = reason if exc is None else f"{reason}; {why}"
+        t_acc = self._t_last
+        t_step = getattr(self, "_t_step", None)
+        try:
+            t_now = float(self.mbs.systemData.GetTime())
+        except Exception:
+            t_now = t_step
+        where = f"in film '{film}'" if film else "(no film flagged)"
+        om = self.model.speed_profile.omega(t_acc or 0.0)
+        msg = (f"run-up failed at t = {t_now:.9g} s (last accepted step t = {t_acc:.9g} s, "
+               f"Omega = {om:.6g} rad/s) {where}: {why}. Results up to t = {t_acc:.9g} s are "
+               f"in {self.result_stem} (status 'failed')")
+        if self.settings.progress:
+            sys.stderr.write("\n")
+        if self.writer is not None and not self.writer.closed:
+            self.writer.close("failed", time=t_now, last_accepted_time=t_acc, film=film,
+                              reason=why, omega=om)
+        raise RunUpError(msg, time=t_acc, step_time=t_now, film=film, reason=why,
+                         results=self.result_stem) from exc
+
+
+def _fmt(sec):
+    if not math.isfinite(sec):
+        return "--:--"
+    sec = int(round(sec))
+    h, r = divmod(sec, 3600)
+    m, s = divmod(r, 60)
+    return f"{h:d}:{m:02d}:{s:02d}" if h else f"{m:02d}:{s:02d}"
