@@ -11,7 +11,8 @@ any bearings on it) through its speed profile:
 2. **Static equilibrium** (``mbs.SolveStatic``, tolerances 1e-6, one load step, no load
    factor) from a guess with the journals low in their clearance (``uy = -staticGuess * c``
    at every rotor station, c the smallest journal clearance), at Omega(t0); the result becomes
-   the initial state, plus an optional velocity perturbation. From zero the static solve of
+   the initial state, plus an optional velocity perturbation. Gravity and the films enter,
+   the unbalance (a rotating load) does not. From zero the static solve of
    a floating ring fails (its outer squeeze film has no static stiffness), hence the guess.
 3. **The run** in segments that end at the checkpoint times. Every segment is one
    ``mbs.SolveDynamic`` (generalized-alpha, modified Newton, relative and absolute tolerance
@@ -332,7 +333,7 @@ class RunUp:
         self.columns = None
         self._installed = False
         self._t_last = None          # last accepted step time
-        self._t_next_out = None
+        self._i_out = 0
         self._wall0 = None
         self._wall_last = 0.0
         self._t_start_run = 0.0
@@ -433,13 +434,13 @@ class RunUp:
             films[name] = info
         om = [abs(sp.omega(float(t))) for t in np.linspace(0.0, t_end, 257)]
         s = self.settings
-        out_period = s.outputPeriod or s.stepSize
+        out_period = self._n_out * self._h
         from . import __version__
         meta = {"stations": list(self.stations), "station_index": dict(self.stations),
                 "bearings": list(self.bearings), "films": films,
                 "sample_rate": 1.0 / out_period, "omega_max": max(om),
                 "omega_start": sp.omega(0.0), "run_up_time": t_end,
-                "step_size": s.stepSize, "exudyn_hydro": __version__,
+                "step_size": self._h, "exudyn_hydro": __version__,
                 "exudyn": getattr(exu, "__version__", "")}
         meta.update(s.metadata or {})
         return meta
@@ -464,12 +465,13 @@ class RunUp:
         self._t_last = t
         if self.writer is None:
             return True
-        h = self.settings.stepSize
-        if t >= self._t_next_out - 1e-6 * h:
+        # rows on the step grid t = i h, every n_out-th step (steps of an adaptive
+        # reduction that fall between grid points are not recorded)
+        x = t / self._h
+        i = int(round(x))
+        if abs(x - i) < 1e-6 and i % self._n_out == 0 and i > self._i_out:
             self._record(t)
-            per = self.settings.outputPeriod or h
-            # next multiple of the period after t (robust against drift of t)
-            self._t_next_out = (math.floor((t + 1e-6 * h) / per + 1e-9) + 1) * per
+            self._i_out = i
         if self.settings.progress:
             self._progress(t)
         return True
@@ -557,12 +559,16 @@ class RunUp:
         ss.show.computationTime = False
         ss.show.statistics = False
         t0 = _time.perf_counter()
+        # the unbalance is a rotating load, not part of the static equilibrium
+        unbalances, model._unbalances = model._unbalances, []
         try:
             ok = mbs.SolveStatic(ss)
         except Exception as e:  # user-function error: report like a run failure
+            model._unbalances = unbalances
             film, why = self._diagnose(e)
             raise RunUpError(f"static equilibrium failed" + (f" in film '{film}'" if film else "")
                              + f": {why}", time=0.0, film=film, reason=why) from e
+        model._unbalances = unbalances
         if not ok:
             raise RunUpError("static equilibrium did not converge from the guess "
                              f"(stations at uy = -{s.staticGuess} of the clearance); give a "
@@ -611,7 +617,7 @@ class RunUp:
         self.writer.flush(fsync=True)
         data = {"time": np.float64(t), "restart_text": np.array(text),
                 "n_rows": np.int64(self.writer.n_rows),
-                "next_output": np.float64(self._t_next_out),
+                "last_output_step": np.int64(self._i_out),
                 "omega_jac": np.float64(np.nan if self.model._omega_jac is None
                                         else self.model._omega_jac),
                 "film_names": np.array(sorted(self._state_films), dtype=str),
@@ -639,7 +645,7 @@ class RunUp:
             self.restart_path.write_text(str(data["restart_text"]))
             oj = float(data["omega_jac"])
             self.model._omega_jac = None if math.isnan(oj) else oj
-            return float(data["time"]), float(data["next_output"])
+            return float(data["time"]), int(data["last_output_step"])
 
     # ---------------------------------------------------------------- run
     def run(self, resume=False, stopAfter=None):
@@ -654,6 +660,10 @@ class RunUp:
         t_end = self.validate()
         self._t_end = t_end
         s = self.settings
+        # one step size for the whole run: t_end / N, so that every segment has the same h
+        self._n_steps = max(1, int(round(t_end / s.stepSize)))
+        self._h = t_end / self._n_steps
+        self._n_out = max(1, int(round((s.outputPeriod or s.stepSize) / self._h)))
         mbs = self.mbs
         if not mbs.systemIsConsistent:
             mbs.Assemble()
@@ -663,7 +673,7 @@ class RunUp:
         self.columns = cols
         t0 = 0.0
         if resuming:
-            t0, self._t_next_out = self._load_checkpoint()
+            t0, self._i_out = self._load_checkpoint()
             self.writer = ResultWriter.reopen(self.result_stem, keep_until=t0 + 1e-6 * s.stepSize)
             if list(self.writer.columns) != cols:
                 raise ValueError("the result set's columns differ from this model's: not the "
@@ -676,14 +686,16 @@ class RunUp:
                 self.solve_static()
             self.writer = ResultWriter(self.result_stem, cols, units, self._metadata(t_end),
                                        overwrite=s.overwrite)
-            self._t_next_out = 0.0
             self._record(0.0)
-            per = s.outputPeriod or s.stepSize
-            self._t_next_out = per
+            self._i_out = 0
         per_ck = s.checkpointPeriod
-        bounds = [t_end] if per_ck is None else \
-            [min(t_end, k * per_ck) for k in range(1, int(math.ceil(t_end / per_ck - 1e-9)) + 1)]
-        bounds = [b for b in bounds if b > t0 + 0.5 * s.stepSize]
+        if per_ck is None:
+            bounds = [t_end]
+        else:
+            n_ck = max(1, int(round(per_ck / self._h)))
+            bounds = [min(self._n_steps, k * n_ck) * self._h
+                      for k in range(1, -(-self._n_steps // n_ck) + 1)]
+        bounds = [b for b in bounds if b > t0 + 0.5 * self._h]
         self._wall0 = _time.perf_counter()
         self._wall_last = 0.0
         self._t_start_run = t0
@@ -711,8 +723,8 @@ class RunUp:
 
     def _segment(self, t_a, t_b, continue_restart):
         s = self.settings
-        n = max(1, int(round((t_b - t_a) / s.stepSize)))
-        sim = RotorSimulationSettings(t_b, s.stepSize, spectralRadius=s.spectralRadius,
+        n = max(1, int(round((t_b - t_a) / self._h)))
+        sim = RotorSimulationSettings(t_b, self._h, spectralRadius=s.spectralRadius,
                                       newtonTolerance=s.newtonTolerance)
         ti = sim.timeIntegration
         ti.startTime = float(t_a)

@@ -55,7 +55,16 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n2, n1)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape))
+                    np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(1))
+        self._p_prev = self._mg[-2]
+        self._ext = self._mg[-1]
+        self._dt_trial = float("inf")
+        self._dt_accepted = float("inf")
+        self._n_commits = 0
+        #: Extrapolate the warm start linearly in time from the last two accepted fields
+        #: (smooth models, transient steps of similar size). Set False to start every
+        #: step from the last accepted field itself.
+        self.extrapolate = True
         self._solved = False
 
     def _check_status(self, kin):
@@ -74,12 +83,27 @@ class FilmHistory:
                 f"{o[self._OUT_RESIDUAL]:.3e}",
                 o[self._OUT_UPDATE], o[self._OUT_RESIDUAL], int(o[self._OUT_ITER]))
 
+    def _prepare_step(self, dt):
+        """Set 1/dt and the warm-start extrapolation factor of the next solve."""
+        self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
+        self._dt_trial = dt
+        e = 0.0
+        if (self.extrapolate and self._n_commits >= 2 and dt != float("inf")
+                and self._dt_accepted != float("inf")):
+            e = dt / self._dt_accepted
+            if e > 2.0:   # a much larger step than the last one: extrapolation is a guess
+                e = 0.0
+        self._ext[0] = e
+
     def commit(self):
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
+        self._p_prev[:] = self._p_acc
         self._p_acc[:] = self._p
         self._F_acc[:] = self._F
+        self._dt_accepted = self._dt_trial
+        self._n_commits += 1
 
     def reset(self):
         """Forget the history: ambient pressure (supply pressure in feeds), full film."""
@@ -89,17 +113,22 @@ class FilmHistory:
         self._F_acc[:] = 1.0
         if self.model == C.Cavitation.TWO_PHASE:
             self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
+        self._n_commits = 0
 
     def get_state(self):
-        """Copy of the committed film state (pressure, fraction, temperature)."""
+        """Copy of the committed film state (pressure, fraction, temperature, history)."""
         return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
-                "temperature": self._T.copy()}
+                "temperature": self._T.copy(), "pressure_previous": self._p_prev.copy(),
+                "dt_accepted": self._dt_accepted, "n_commits": self._n_commits}
 
     def set_state(self, state):
         """Restore a state returned by ``get_state`` (checkpoint / resume)."""
         self._p_acc[:] = state["pressure"]
         self._F_acc[:] = state["fraction"]
         self.set_temperature(state["temperature"])
+        self._p_prev[:] = state.get("pressure_previous", state["pressure"])
+        self._dt_accepted = float(state.get("dt_accepted", float("inf")))
+        self._n_commits = int(state.get("n_commits", 0))
 
     @property
     def pressure(self):

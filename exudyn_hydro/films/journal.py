@@ -310,7 +310,7 @@ class JournalFilm(FilmHistory):
         """
         if dt <= 0:
             raise ValueError(f"dt must be > 0 s (or inf for steady), got {dt!r}")
-        self._prm[13] = 0.0 if math.isinf(dt) else 1.0 / dt
+        self._prepare_step(dt)
         journal_step(kin, self._geo, self._prm, self._eta, self._T, self._p, self._F, self._dF,
                      self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                      self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,

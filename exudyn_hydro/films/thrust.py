@@ -437,7 +437,7 @@ class ThrustFilm(FilmHistory):
             raise ValueError(f"dt must be > 0 s (or inf for steady), got {dt!r}")
         if self.periodic_segment:
             self._check_kin(kin)
-        self._prm[13] = 0.0 if math.isinf(dt) else 1.0 / dt
+        self._prepare_step(dt)
         thrust_step(kin, self._prm, self.r, self.r_faces, self._qa, self._nqa, self._qb,
                     self._nqb, self._qc, self._nqc, self._fmode, self._gmul2, self._cs, self._eta, self._T, self._p, self._F, self._dF,
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,

@@ -93,8 +93,13 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
 @jit
 def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
     """Warm start, solve and balance one film in place.
+
+    The trial field starts from the accepted one, extrapolated linearly in time for the
+    smooth models when ext[0] = dt / dt_previous > 0:  p = p_acc + ext (p_acc - p_prev),
+    p_prev being the field accepted one step earlier. It depends on the accepted history
+    and dt only, so every trial of one time step still starts from the same field.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
@@ -102,6 +107,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     flow fed by supply feature k (kg/s).
     """
     n1, n2 = p.shape
+    model = int(prm[7])
+    e = ext[0]
+    if model == MODEL_REYNOLDS or model == MODEL_JFO:
+        e = 0.0   # the active set must start from an accepted, consistent state
     for i in range(n1):
         if not open_lo:
             g2[i, 0] = 0.0
@@ -113,10 +122,11 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             if fixed[i, j] >= 0:
                 p[i, j] = pfix[i, j]
             else:
-                p[i, j] = p_acc[i, j]
+                p[i, j] = p_acc[i, j] + e * (p_acc[i, j] - p_prev[i, j])
+                if p[i, j] < 0.0 and model == MODEL_TWO_PHASE:
+                    p[i, j] = 0.5 * p_acc[i, j]
             F[i, j] = F_acc[i, j]
             dF[i, j] = 0.0
-    model = int(prm[7])
     inv_dt = prm[13]
     tol = prm[11]
     max_iter = int(prm[12])

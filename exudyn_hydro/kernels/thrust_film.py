@@ -43,7 +43,7 @@ OUT_SIZE = 17
 @jit
 def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed,
                 pfix, pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats,
-                supply_out, out, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
+                supply_out, out, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
     Flows, force and torques are multiplied by prm[21] (whole ring from one segment).
@@ -60,7 +60,7 @@ def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, e
     solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
                pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out,
                flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext)
     model = int(prm[7])
     scale = prm[21]
     thrust_loads(p, F, h, eta, kin, rc, rf, cs, dphi, prm[1], prm[2],
