@@ -16,7 +16,7 @@ sweep changes nothing, so the complementarity conditions hold cell by cell.
 """
 from .._jit import jit
 from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, sweep_lines
-from .reynolds import pressure_span, max_residual
+from .reynolds import pressure_span
 
 
 @jit
@@ -119,6 +119,5 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
                         p[i, j] = p_cav
     stats[0] = it
     stats[1] = rel
-    stats[2] = max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                            hdot, F_old, inv_dt, fixed)
+    stats[2] = 0.0   # filled in with the mass balance (reynolds.mass_flows)
     stats[3] = 1.0 if rel < tol else 0.0

@@ -13,7 +13,7 @@ Common part of the parameter vector ``prm`` (film kernels append their own entri
 """
 from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
-                       linear_residual_field, pressure_span, max_residual, update_fraction_field,
+                       linear_residual_field, pressure_span, update_fraction_field,
                        mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
 from .multigrid import build_coarse, apply_coarse
@@ -85,8 +85,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             break
     stats[0] = it
     stats[1] = rel
-    stats[2] = max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                            hdot, F_old, inv_dt, fixed)
+    stats[2] = 0.0   # filled in with the mass balance (reynolds.mass_flows)
     stats[3] = 1.0 if rel < tol else 0.0
 
 
@@ -146,5 +145,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                      F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
                      max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
+    p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, supply_out, flows)
+               inv_dt, fixed, p_skip, supply_out, flows)
+    stats[2] = flows[4]

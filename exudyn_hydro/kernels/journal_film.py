@@ -49,7 +49,7 @@ def journal_step(kin, geo, prm, eta, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_
             out[OUT_STATUS] = -1.0
             return
     hmin = journal_coefficients(kin, geo, prm[0], eta, g1, c1, g2, c2, a_st, h, hdot)
-    flows = w1[0, :4]
+    flows = w1[0, :5]
     solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
                m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext)

@@ -56,47 +56,90 @@ def gap(theta, z, kin, geo):
 
 
 @jit
+def _step_face(hm, hp):
+    """h^3 and Couette gap of a face between gaps hm (before) and hp (after) it.
+
+    Two half-cells in series: the conductance goes with the harmonic mean of h^3, and the
+    Couette gap (hm^-2 + hp^-2) / (hm^-3 + hp^-3) makes the full-film flux across a step
+    exact; both reduce to h^3 and h where the gap is continuous.
+    """
+    if hm == hp:
+        return hm * hm * hm, hm
+    am = 1.0 / (hm * hm)
+    ap = 1.0 / (hp * hp)
+    bm = am / hm
+    bp = ap / hp
+    return 2.0 / (bm + bp), (am + ap) / (bm + bp)
+
+
+@jit
 def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
     """Fill the face coefficients of reynolds.py for a journal film.
 
     eta (n1, n2) cell viscosity (Pa s), rho density (kg/m^3). Returns the smallest
     gap (m) over cell centres and faces, negative where the surfaces overlap; the film
-    itself is limited to h >= h_floor = geo[7].
+    itself is limited to h >= h_floor = geo[7]. The bore profile is evaluated once per
+    angle, on both sides of every circumferential face, so that the steps between lobes
+    are treated by _step_face.
     """
     n1, n2 = h.shape
     R = geo[0]
     L = geo[1]
+    c_l = geo[2]
+    e_p = geo[3]
+    n_lobes = int(geo[4])
+    th_s = geo[5]
+    alpha = geo[6]
     hf = geo[7]
     dth = TWO_PI / n1
     dz = L / n2
     dx = R * dth
     u_mean = 0.5 * R * (kin[8] + kin[9])
+    phi_b = kin[10]
+    om_b = kin[9]
+    side = 1e-9 * dth
     hmin = 1e300
     k_p = rho / 12.0
+    area = rho * dx * dz
     for i in range(n1):
         th_c = (i + 0.5) * dth
         th_f = i * dth
         im = i - 1 if i > 0 else n1 - 1
+        cc = math.cos(th_c)
+        sc = math.sin(th_c)
+        cf = math.cos(th_f)
+        sf = math.sin(th_f)
+        clc, dclc = bore_clearance(th_c - phi_b, c_l, e_p, n_lobes, th_s, alpha)
+        clm, _ = bore_clearance(th_f - side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
+        clp, _ = bore_clearance(th_f + side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
         for j in range(n2):
             z_c = -0.5 * L + (j + 0.5) * dz
-            hc, hdc = gap(th_c, z_c, kin, geo)
+            exz = kin[0] + z_c * kin[3]
+            eyz = kin[1] - z_c * kin[2]
+            hc = clc - exz * cc - eyz * sc
             if hc < hmin:
                 hmin = hc
             h[i, j] = hc if hc > hf else hf
-            hdot[i, j] = hdc
-            a_st[i, j] = rho * dx * dz
+            hdot[i, j] = (-om_b * dclc - (kin[4] + z_c * kin[7]) * cc
+                          - (kin[5] - z_c * kin[6]) * sc)
+            a_st[i, j] = area
             # circumferential face i-1/2
-            hx, _ = gap(th_f, z_c, kin, geo)
-            if hx < hmin:
-                hmin = hx
-            if hx < hf:
-                hx = hf
+            ef_ = exz * cf + eyz * sf
+            hm = clm - ef_
+            hp = clp - ef_
+            if hm < hmin:
+                hmin = hm
+            if hp < hmin:
+                hmin = hp
+            hm = hm if hm > hf else hf
+            hp = hp if hp > hf else hf
+            h3, hu = _step_face(hm, hp)
             ef = 0.5 * (eta[i, j] + eta[im, j])
-            g1[i, j] = k_p * hx * hx * hx / ef * dz / dx
-            c1[i, j] = rho * u_mean * hx * dz
+            g1[i, j] = k_p * h3 / ef * dz / dx
+            c1[i, j] = rho * u_mean * hu * dz
             # axial face j-1/2 (j = 0 is the edge, half a cell away)
             z_f = -0.5 * L + j * dz
-            hz, _ = gap(th_c, z_f, kin, geo)
+            hz = clc - (kin[0] + z_f * kin[3]) * cc - (kin[1] - z_f * kin[2]) * sc
             if hz < hmin:
                 hmin = hz
             if hz < hf:
@@ -107,7 +150,7 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
                 ef = 0.5 * (eta[i, j] + eta[i, j - 1])
                 g2[i, j] = k_p * hz * hz * hz / ef * dx / dz
             c2[i, j] = 0.0
-        hz, _ = gap(th_c, 0.5 * L, kin, geo)
+        hz = clc - (kin[0] + 0.5 * L * kin[3]) * cc - (kin[1] - 0.5 * L * kin[2]) * sc
         if hz < hmin:
             hmin = hz
         if hz < hf:

@@ -425,37 +425,16 @@ def pressure_span(p, floor):
 
 
 @jit
-def max_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
-                 inv_dt, fixed):
-    """Largest |R_ij| over free cells, normalised by the largest total face flow (-)."""
-    n1, n2 = p.shape
-    rmax = 0.0
-    scale = 1e-300
-    for i in range(n1):
-        for j in range(n2):
-            if fixed[i, j] >= 0:
-                continue
-            r = abs(cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                                  a_st, h, hdot, F_old, inv_dt))
-            if r > rmax:
-                rmax = r
-            ip = i + 1 if i < n1 - 1 else 0
-            s = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
-                 + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
-                 + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
-            if s > scale:
-                scale = s
-    return rmax / scale
-
-
-@jit
 def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
-               inv_dt, fixed, supply_out, flows):
-    """Mass flows (kg/s) of a solved field.
+               inv_dt, fixed, p_skip, supply_out, flows):
+    """Mass flows (kg/s) and the normalised residual of a solved field, in one pass.
 
     flows[0] outflow through the j = 0 edge, flows[1] through the j = n2 edge,
     flows[2] storage rate of all cells, flows[3] sum of the free-cell residuals
-    (the balance error: edges + storage - supply).
+    (the balance error: edges + storage - supply), flows[4] the largest |R_ij| of a free
+    cell normalised by the largest total face flow of a cell (-); cells with
+    p <= p_skip are left out of flows[4] (the cavitated cells of the Swift-Stieber model,
+    whose balance is an inequality).
     supply_out[k] <- mass flow fed into the film by supply feature k.
     """
     n1, n2 = p.shape
@@ -465,21 +444,35 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     hi_out = 0.0
     stor = 0.0
     err = 0.0
+    rmax = 0.0
+    scale = 1e-300
     for i in range(n1):
+        ip = i + 1 if i < n1 - 1 else 0
         c = c2[i, 0]
         lo_out += g2[i, 0] * (p[i, 0] - pb_lo[i]) - c * (Fb_lo if c > 0.0 else F[i, 0])
         c = c2[i, n2]
         hi_out += g2[i, n2] * (p[i, n2 - 1] - pb_hi[i]) + c * (F[i, n2 - 1] if c > 0.0 else Fb_hi)
         for j in range(n2):
-            stor += a_st[i, j] * (F[i, j] * hdot[i, j] + h[i, j] * (F[i, j] - F_old[i, j]) * inv_dt)
+            st = a_st[i, j] * (F[i, j] * hdot[i, j] + h[i, j] * (F[i, j] - F_old[i, j]) * inv_dt)
+            stor += st
             r = cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
                               a_st, h, hdot, F_old, inv_dt)
             k = fixed[i, j]
             if k >= 0:
                 supply_out[k] += r
-            else:
-                err += r
+                continue
+            err += r
+            if p[i, j] > p_skip:
+                ar = abs(r)
+                if ar > rmax:
+                    rmax = ar
+            sc = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
+                  + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
+                  + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
+            if sc > scale:
+                scale = sc
     flows[0] = lo_out
     flows[1] = hi_out
     flows[2] = stor
     flows[3] = err
+    flows[4] = rmax / scale

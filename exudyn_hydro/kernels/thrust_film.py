@@ -56,7 +56,7 @@ def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, e
     hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qa, nqa,
                                qb, nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h,
                                hdot)
-    flows = w1[0, :4]
+    flows = w1[0, :5]
     solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
                pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out,
                flows,
