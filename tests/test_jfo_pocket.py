@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 
 from exudyn_hydro.kernels.complementarity import solve_complementarity
+from exudyn_hydro.kernels import multigrid as MG
 
 U, ETA, RHO = 1.0, 0.01, 850.0
 H0, D, L, X1, X2 = 10e-6, 10e-6, 10e-3, 2e-3, 8e-3
@@ -34,6 +35,12 @@ def closed_form():
     p2 = PA + (PA - PC) * (L - X2) / X1
     xr = X2 - H ** 3 * (p2 - PC) / (12 * ETA * (U * H / 2 - q))
     return p2, xr, 2 * q / (U * H)
+
+
+def mg_workspace(n1, n2):
+    plan = MG.plan_levels(n1, n2)
+    return (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
+            MG.allocate(plan), np.zeros((8, n1)), np.zeros((8, n2)), np.zeros((n1, n2)))
 
 
 def solve_pocket(n2):
@@ -69,7 +76,8 @@ def solve_pocket(n2):
     solve_complementarity(p, F, dF, g1, c1, g2, c2, pb, pb, 1.0, 1.0, a, h, hdot, F_old, 0.0,
                           fixed, mask, PC, True, 1.6, 1.5, 1e-10, 200000, T,
                           np.zeros((8, n1)), np.zeros((8, n2)), stats,
-                          np.zeros((4, n2, n1)), np.zeros((n2, 2)), np.zeros((3, n1, n2)))
+                          np.zeros((4, n2, n1)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
+                          *mg_workspace(n1, n2))
     assert stats[3] == 1.0, stats
     cav = np.where(F[0] < 1 - 1e-9)[0]
     return dict(p_max=p[0].max(), rupture=xc[cav[0]] - dx / 2, reform=xc[cav[-1]] + dx / 2,

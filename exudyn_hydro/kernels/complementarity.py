@@ -16,7 +16,8 @@ sweep changes nothing, so the complementarity conditions hold cell by cell.
 """
 from .._jit import jit
 from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, sweep_lines
-from .reynolds import pressure_span
+from .reynolds import pressure_span, residual_field
+from .multigrid import build_coarse, apply_coarse
 
 
 @jit
@@ -74,12 +75,14 @@ def point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
 @jit
 def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                           hdot, F_old, inv_dt, fixed, mask, p_cav, jfo, omega_point,
-                          omega_line, tol, max_iter, T, w1, w2, stats, Li, Si, Lj):
-    """Iterate point + restricted line sweeps to convergence (Swift-Stieber or JFO).
+                          omega_line, tol, max_iter, T, w1, w2, stats, Li, Si, Lj,
+                          m1, m2, off, first, ratio, A, wl, wm, R):
+    """Iterate point + restricted line + coarse-grid sweeps to convergence (Swift-Stieber or JFO).
 
     mask: int scratch (n1, n2). stats as in film_solve.solve_smooth. Li, Si, Lj: line
     factor arrays of reynolds.factor_lines (typed scratch; the restricted set changes every
-    iteration, so the lines are assembled, not factored).
+    iteration, so the lines are assembled, not factored). m1 ... wm: multigrid hierarchy
+    (multigrid.py), here built on the pressurised set of the iteration; R: (n1, n2) scratch.
     """
     n1, n2 = p.shape
     it = 0
@@ -98,14 +101,13 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
             rel = dfm
         if rel < tol:
             break
-        # line sweeps over the pressurised set (theta = 1 and p > p_cav)
+        # line sweeps and a coarse correction over the pressurised set (theta = 1,
+        # p > p_cav): the other cells are held like supply cells for this part
         nfree = 0
         for i in range(n1):
             for j in range(n2):
                 if fixed[i, j] >= 0 or p[i, j] <= p_cav or F[i, j] < 1.0:
-                    mask[i, j] = 0 if fixed[i, j] < 0 else fixed[i, j]
-                    if fixed[i, j] < 0:
-                        mask[i, j] = 0
+                    mask[i, j] = 0
                 else:
                     mask[i, j] = -1
                     nfree += 1
@@ -113,6 +115,13 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
             sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                         F_old, inv_dt, mask, False, T, 0.0, 0.0, 1.0, 1.0, omega_line, w1, w2,
                         Li, Si, Lj, False)
+            nl = m1.shape[0]
+            build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, mask, False,
+                         nl, m1, m2, off, first, ratio, A, wl)
+            residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                           F_old, inv_dt, mask, R)
+            apply_coarse(p, F, dF, R, mask, False, T, 0.0, 0.0, 1.0, 1.0,
+                         nl, m1, m2, off, first, ratio, A, wl, wm)
             for i in range(n1):
                 for j in range(n2):
                     if mask[i, j] < 0 and p[i, j] < p_cav:

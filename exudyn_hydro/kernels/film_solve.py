@@ -140,7 +140,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                               hdot, F_acc, inv_dt, fixed, mask, prm[2], model == MODEL_JFO,
                               prm[10], prm[8], tol, max_iter, T, w1, w2, stats, Li, Si,
-                              Lj)
+                              Lj, m1, m2, off, first, ratio, A, wl, wm, R)
     else:
         solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                      F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
