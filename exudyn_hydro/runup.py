@@ -553,6 +553,10 @@ class RunUp:
         ss.staticSolver.newton.useModifiedNewton = False
         ss.staticSolver.useLoadFactor = False
         ss.staticSolver.numberOfLoadSteps = 1
+        # the static solver's time runs loadStepStart -> + loadStepDuration (default 0 -> 1 s):
+        # user functions would see Omega(1 s); keep the static time at t = 0
+        ss.staticSolver.loadStepStart = 0.0
+        ss.staticSolver.loadStepDuration = 1e-12
         ss.staticSolver.verboseMode = 0
         ss.solution.file.write = False
         ss.parallel.numberOfThreads = 1
@@ -770,6 +774,11 @@ class RunUp:
             if f"'{name}'" in text or f'"{name}"' in text:
                 film = name
                 break
+        if film is None:                     # a bearing named in the message
+            for name in self.bearings:
+                if f"'{name}'" in text:
+                    film = name
+                    break
         if film is None:
             for name, f in self.films.items():   # last solve not converged / not finite
                 out = getattr(f, "out", None)

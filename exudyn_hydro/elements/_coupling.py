@@ -10,15 +10,15 @@ owns
   ``A^T (Fx, Fy, Mx, My)``; friction torques go to spin coordinates where these are dofs;
 * a preallocated kinematics vector (one numba call per evaluation, the film allocates
   nothing);
-* the Jacobian by central differences in the relative variables (positions, velocities,
-  spin rates), mapped back by ``B df A``;
+* the Jacobian by finite differences (central; forward opt-in) in the relative variables (positions, velocities,
+  spin rates), mapped back by ``B df A`` (the thrust coupling uses central differences);
 * the history bookkeeping: every evaluation within a step starts from the committed field
   (the film does that), ``dt`` passed to the film is the time since the last commit, and
   the post-step function commits the film at the accepted state.
 
 Step sizes of the finite differences (the reasons are in ``../shared/EXUDYN_NOTES.md``):
 the velocity step must not cross the cavitation switch, dV = 1e-6 max(|v|, 1e-3 m/s);
-positions use 1e-5 c (truncation ~1e-10, far above the solver noise of ~1e-9 of the force).
+positions use 1e-5 c (far above the solver noise of ~1e-9 of the force).
 """
 from __future__ import annotations
 
@@ -37,6 +37,8 @@ VELOCITY_FLOOR = 1e-3
 #: Relative spin-rate step and its floor (rad/s) for ring speeds that are dofs.
 SPIN_STEP = 1e-6
 SPIN_FLOOR = 1.0
+#: Default finite-difference scheme of journal-film Jacobians ('central' or 'forward').
+FD_SCHEME = "central"
 #: Smoothing length of the C1 contact penalty (-, of the clearance).
 CONTACT_SMOOTHING = 0.02
 #: Default contact stiffness per unit bearing length (N/m per m): 1 % of steel's E, a soft
@@ -200,6 +202,8 @@ class JournalCoupling(Coupling):
     """
 
     kind = "journal film"
+    #: 'central' or 'forward' finite differences for the Jacobian (see ``jacobian``).
+    fd_scheme = FD_SCHEME
 
     def __init__(self, model, film, name, dofs, A, journal_spin="rotor", bore_spin=None,
                  contact_stiffness=0.0):
@@ -225,6 +229,7 @@ class JournalCoupling(Coupling):
         self._kin = np.zeros(11)
         self._kin_base = np.zeros(11)
         self._frel = np.zeros(6)
+        self._f_base = np.zeros(6)
         self._ql = np.zeros(n)
         self._vl = np.zeros(n)
 
@@ -269,31 +274,47 @@ class JournalCoupling(Coupling):
         self._set_kin(t, q, q_t)
         fr = self._loads(t, self.dt(t))
         self._kin_base[:] = self._kin
+        self._f_base[:] = fr
         self._last_is_base = True
         self.n_base += 1
         np.dot(self.B, fr, out=self._f)
         return self.dofs, self._f
 
     def jacobian(self, t, q, q_t):
-        """(dofs, df/dq, df/dq_t) by central differences in the relative variables."""
+        """(dofs, df/dq, df/dq_t) by finite differences in the relative variables.
+
+        ``fd_scheme`` 'central' (default, 16 film solves plus 2 per spin dof) or 'forward'
+        (reuses the residual evaluation just made as base point: 8 plus 1 per spin dof).
+        Forward halves the Jacobian cost (Jeffcott bench: 6.9 instead of ~10 evaluations
+        per film and step) but made the semi-floating ring run with bushing contact fail
+        (step-size collapse), so it is opt-in."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
         kin = self._kin
         k0 = kin.copy()
+        if self.fd_scheme == "central":
+            f0 = None
+        elif self._last_is_base and np.array_equal(k0, self._kin_base):
+            f0 = self._f_base.copy()
+        else:
+            f0 = self._loads(t, dt).copy()
         c, hl = self.clearance, self.half_length
         hx = POSITION_STEP * c
-        v = math.hypot(k0[4], k0[5])
+        v = max(math.hypot(k0[4], k0[5]), hl * math.hypot(k0[6], k0[7]))
         hv = VELOCITY_STEP * max(v, VELOCITY_FLOOR)
         steps = (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl)
         D = np.empty((6, 8))
+        central = self.fd_scheme == "central"
         for j in range(8):
             kin[:] = k0
             kin[j] += steps[j]
-            fp = self._loads(t, dt).copy()
-            kin[j] -= 2.0 * steps[j]
-            fm = self._loads(t, dt)
-            D[:, j] = (fp - fm) / (2.0 * steps[j])
+            if central:
+                fp = self._loads(t, dt).copy()
+                kin[j] -= 2.0 * steps[j]
+                D[:, j] = (fp - self._loads(t, dt)) / (2.0 * steps[j])
+            else:
+                D[:, j] = (self._loads(t, dt) - f0) / steps[j]
         Jq = self.B @ D[:, :4] @ self.A
         Jv = self.B @ D[:, 4:] @ self.A
         for s, ik in ((self._sj, 8), (self._sb, 9)):
@@ -302,20 +323,28 @@ class JournalCoupling(Coupling):
             hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
             kin[:] = k0
             kin[ik] += hs
-            fp = self._loads(t, dt).copy()
-            kin[ik] -= 2.0 * hs
-            fm = self._loads(t, dt)
-            Jv[:, s] += self.B @ ((fp - fm) / (2.0 * hs))
+            if central:
+                fp = self._loads(t, dt).copy()
+                kin[ik] -= 2.0 * hs
+                Jv[:, s] += self.B @ ((fp - self._loads(t, dt)) / (2.0 * hs))
+            else:
+                Jv[:, s] += self.B @ ((self._loads(t, dt) - f0) / hs)
         kin[:] = k0
         self._last_is_base = False
         return self.dofs, Jq, Jv
 
     def outputs(self):
-        """Film outputs of the last base evaluation (SI): journal relative to bore."""
+        """Film outputs of the last base evaluation (SI): journal relative to bore; film
+        loads on the journal (Fx, Fy, Mx, My) and the solid-contact force on the journal
+        (contact_Fx, contact_Fy, N) separately."""
         o = self.film.out
         k = self._kin_base
         e = math.hypot(k[0], k[1])
-        return {"ex": float(k[0]), "ey": float(k[1]), "eccentricity": e / self.clearance,
+        fc = np.zeros(4)
+        if self.contact_stiffness > 0.0:
+            edge_contact(k, fc, self.clearance, self.half_length, self.contact_stiffness,
+                         self.contact_delta)
+        return {"contact_Fx": float(fc[0]), "contact_Fy": float(fc[1]),"ex": float(k[0]), "ey": float(k[1]), "eccentricity": e / self.clearance,
                 "Fx": float(o[0]), "Fy": float(o[1]), "Mx": float(o[2]), "My": float(o[3]),
                 "torque_journal": float(o[4]), "torque_bore": float(o[5]),
                 "h_min": float(o[8]), "p_max": float(o[6]), "contact": bool(o[9])}

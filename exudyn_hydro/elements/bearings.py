@@ -13,7 +13,7 @@ which act on both bodies with opposite signs. Here all of that happens in the ro
   (journal relative to bore: ex, ey, phi_x, phi_y and their rates, the spin speeds), calls
   the film once (one numba call, preallocated vectors) and returns the loads on the
   object-local dofs of both bodies (by virtual work, ``A^T F``);
-* a Jacobian hook: central finite differences of the film in the relative variables,
+* a Jacobian hook: finite differences of the film in the relative variables,
   mapped back to both bodies (so the shaft-ring coupling blocks are in the Newton matrix);
 * a post-step function: commits the film at every accepted step. Within a step every
   evaluation starts from the committed field (the film solvers do that) and sees

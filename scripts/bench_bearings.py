@@ -1,0 +1,163 @@
+"""Benchmark: cost per time step of rotors on online film bearings (not a test).
+
+Cases
+-----
+* ``jeffcott``: flexible shaft (2 elements) with a disk in the middle on two two-phase
+  journal films (default 64 x 16), constant speed, released near its equilibrium.
+* ``sfr``: small turbocharger-like rotor (3 elements, compressor and turbine wheels) on two
+  semi-floating ring bearings (three-lobe inner film, outer squeeze film with a
+  circumferential groove: four journal films) and a double-acting thrust bearing.
+
+For each case: a short warm-up run (compiles, settles the film histories), then a timed
+run; per-step wall times are taken in a post-step function and their median is printed,
+together with film evaluations per step (force calls plus Jacobian differences), the
+share of wall time spent inside film solves, and Newton force/Jacobian calls.
+
+    python scripts/bench_bearings.py [--steps 200] [--warmup 50] [--grid 64 16]
+                                     [--case all] [--fd central] [--json out.json]
+"""
+import argparse
+import json
+import math
+import platform
+import sys
+import time
+
+import numpy as np
+
+
+def _versions():
+    import exudyn
+    import numba
+    import exudyn_hydro
+    return {"exudyn_hydro": exudyn_hydro.__version__, "exudyn": exudyn.__version__,
+            "numba": numba.__version__, "numpy": np.__version__,
+            "python": sys.version.split()[0], "cpu": platform.processor() or platform.machine()}
+
+
+def build_jeffcott(grid, omega=600.0):
+    import exudyn as exu
+    import exudyn_hydro as eh
+    from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed
+    from exudyn_hydro.elements import CreateRotor, CreateLinearBearing, CreateJournalBearing
+    lub = eh.Lubricant.isoviscous(0.005, 850.0, alpha_b=0.085, r0=1e-3, p0=1e5)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=20e-6)
+    rot = Rotor.uniform(0.2, 2, ShaftSection(outer_diameter=0.02),
+                        disks=(Disk(1, 3.0, 2e-3, 1e-3),))
+    W = rot.mass * 9.81
+    op = eh.operating_point(eh.JournalFilm(geo, lub, n_circ=grid[0], n_axial=grid[1],
+                                           cavitation="two-phase"), omega, load=W / 2,
+                            coefficients=False)
+    q0 = np.zeros(rot.n_dof)
+    for n in range(3):
+        q0[5 * n], q0[5 * n + 1] = op.ex + 1e-6, op.ey
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    it = CreateRotor(mbs, rot, ConstantSpeed(omega), gravity=[0, -9.81, 0],
+                     initialCoordinates=q0)
+    CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
+    bs = [CreateJournalBearing(mbs, it, s, eh.JournalFilm(geo, lub, n_circ=grid[0],
+                                                          n_axial=grid[1],
+                                                          cavitation="two-phase"),
+                               name=f"brg{s}")["bearing"] for s in (0, 2)]
+    return SC, mbs, it, bs
+
+
+def build_sfr(grid, omega=3000.0):
+    import exudyn as exu
+    import exudyn_hydro as eh
+    from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm, DoubleActingThrustBearing
+    from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed
+    from exudyn_hydro.elements import (CreateRotor, CreateSemiFloatingRingBearing,
+                                       CreateThrustBearing)
+    lub = eh.Lubricant.isoviscous(0.008, 850.0, alpha_b=0.085, r0=1e-3, p0=1e5)
+    gi = eh.JournalGeometry(radius=5e-3, length=6e-3, clearance=15e-6, n_lobes=3,
+                            preload=0.3)
+    go = eh.JournalGeometry(radius=8e-3, length=8e-3, clearance=40e-6)
+    groove = eh.CircumferentialGroove(z=0.0, width=1.5e-3, pressure=3e5)
+    deg = math.radians
+    tg = ThrustPadGeometry(8, 6e-3, 12e-3, deg(9), 100e-6, deg(27), 20e-6, deg(9),
+                           feed_width=deg(4.5), feed_radii=(6e-3, 8e-3))
+    rot = Rotor(node_z=(0.0, 0.03, 0.07, 0.10), sections=ShaftSection(outer_diameter=0.01),
+                disks=(Disk(0, 0.15, 4e-5, 2.5e-5), Disk(3, 0.3, 1e-4, 6e-5)))
+    x0 = np.zeros(rot.n_dof)
+    for n in range(4):
+        x0[5 * n + 1] = -go.clearance - 0.5 * gi.clearance
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    it = CreateRotor(mbs, rot, ConstantSpeed(omega), gravity=[0, -9.81, 0],
+                     initialCoordinates=x0)
+    bs = []
+    for k, st in enumerate((1, 2)):
+        fi = eh.JournalFilm(gi, lub, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase",
+                            supply=(eh.FeedHole(angle=a, z=0.0, diameter=1.5e-3)
+                                    for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)))
+        fo = eh.JournalFilm(go, lub, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase",
+                            supply=(groove,))
+        bs.append(CreateSemiFloatingRingBearing(
+            mbs, it, st, fi, fo, ringMass=0.01, ringInertia=2e-7,
+            initialRingPosition=(0.0, -go.clearance), name=f"sfr{k}")["bearing"])
+    tb = DoubleActingThrustBearing(
+        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6),
+        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6), 30e-6)
+    bs.append(CreateThrustBearing(mbs, it, 1, tb)["bearing"])
+    return SC, mbs, it, bs
+
+
+def run_case(build, grid, steps, step_size, warmup):
+    from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
+    SC, mbs, it, bs = build(grid)
+    stamps = []
+    AddStepFunction(mbs, postStep=lambda m, t: stamps.append(time.perf_counter()) or True)
+    mbs.Assemble()
+    s = RotorSimulationSettings((warmup + steps) * step_size, step_size)
+    model = it["model"]
+    t0 = time.perf_counter()
+    ok = SolveRotor(mbs, s)
+    wall = time.perf_counter() - t0
+    st = np.diff(np.array(stamps))[warmup:]
+    evals = sum(b.film_evaluations for b in bs)
+    n_films = sum(len(b.couplings) for b in bs)
+    ft = sum(b.film_time for b in bs)
+    n = warmup + steps
+    return {"ok": bool(ok), "median_us_per_step": float(np.median(st) * 1e6),
+            "mean_us_per_step_total": wall / n * 1e6,
+            "film_evaluations_per_step": evals / n,
+            "film_evaluations_per_step_per_film": evals / n / n_films,
+            "film_share": ft / wall, "force_calls_per_step": model.force_calls / n,
+            "jacobian_calls": model.jacobian_calls, "steps": n, "films": n_films}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--warmup", type=int, default=50)
+    ap.add_argument("--grid", type=int, nargs=2, default=(64, 16))
+    ap.add_argument("--case", choices=("jeffcott", "sfr", "all"), default="all")
+    ap.add_argument("--fd", choices=("central", "forward"), default="central",
+                    help="finite-difference scheme of the journal-film Jacobians")
+    ap.add_argument("--json", default=None)
+    a = ap.parse_args()
+    from exudyn_hydro.elements._coupling import JournalCoupling
+    JournalCoupling.fd_scheme = a.fd
+    res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd}
+    cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}
+    for name, (b, h) in cases.items():
+        if a.case not in (name, "all"):
+            continue
+        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup)
+        res[name] = r
+        print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
+              f"{r['film_evaluations_per_step']:.2f} film evals/step "
+              f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films), "
+              f"film share {100 * r['film_share']:.0f} %, "
+              f"{r['force_calls_per_step']:.2f} force calls/step, "
+              f"{r['jacobian_calls']} Jacobians, ok={r['ok']}")
+    print(json.dumps(res["versions"]))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(res, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()
