@@ -465,11 +465,13 @@ class RunUp:
         self._t_last = t
         if self.writer is None:
             return True
-        # rows on the step grid t = i h, every n_out-th step (steps of an adaptive
-        # reduction that fall between grid points are not recorded)
-        x = t / self._h
-        i = int(round(x))
-        if abs(x - i) < 1e-6 and i % self._n_out == 0 and i > self._i_out:
+        # a row at the first accepted step at or past each output time i * n_out * h;
+        # after an adaptive step reduction the steps leave the grid t = i h, and a row
+        # then lands on the first step past the output time (post.spectra resamples
+        # non-uniform rows)
+        period = self._n_out * self._h
+        i = int(math.floor(t / period + 1e-6)) * self._n_out
+        if i > self._i_out:
             self._record(t)
             self._i_out = i
         if self.settings.progress:
