@@ -278,12 +278,14 @@ class RunUp:
     settings : RunUpSettings
     stations : dict name -> station index, or a sequence of station indices (named
         ``s<i>``); the coordinates recorded per station are ``settings.stationDofs``.
+        Default: every station.
     bearings : dict name -> bearing items (with ``'bearing'``) or bearing object.
+        Default: every bearing element created in ``mbs`` (named by their ``name``).
     films : dict name -> extra film solvers to checkpoint (e.g. films inside your own
         force hooks); their clearances go into the metadata.
     """
 
-    def __init__(self, mbs, rotorItems, settings=None, stations=(), bearings=None, films=None):
+    def __init__(self, mbs, rotorItems, settings=None, stations=None, bearings=None, films=None):
         model = rotorItems.get("model") if isinstance(rotorItems, dict) else None
         if not isinstance(model, RotorModel) or model.mbs is not mbs:
             raise ValueError("rotorItems must be the dict that CreateRotor(mbs, ...) returned "
@@ -295,6 +297,9 @@ class RunUp:
         if not isinstance(self.settings, RunUpSettings):
             raise ValueError(f"settings must be a RunUpSettings, got {type(settings).__name__}")
         n = model.rotor.n_nodes
+        if stations is None or (not isinstance(stations, dict) and len(stations) == 0):
+            # default: record every station
+            stations = {f"s{i}": i for i in range(n)}
         if isinstance(stations, dict):
             st = dict(stations)
         else:
@@ -303,8 +308,20 @@ class RunUp:
             if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < n:
                 raise ValueError(f"station {name!r}: {i!r} is not a rotor station (0..{n - 1})")
         self.stations = st
+        if bearings is None:
+            # default: every bearing element of this mbs, so that none is left out of the
+            # records or the checkpoints
+            from .elements.bearings import GetBearings
+            bearings = {}
+            for b in GetBearings(mbs):
+                name = str(getattr(b, "name", "brg"))
+                k, base = 1, name
+                while name in bearings:
+                    k += 1
+                    name = f"{base}{k}"
+                bearings[name] = b
         self.bearings = {}
-        for name, b in (bearings or {}).items():
+        for name, b in bearings.items():
             obj = b.get("bearing") if isinstance(b, dict) else b
             if obj is None or not callable(getattr(obj, "outputs", None)):
                 raise ValueError(f"bearing {name!r} has no object with outputs() (pass the "
@@ -567,14 +584,17 @@ class RunUp:
         t0 = _time.perf_counter()
         # the unbalance is a rotating load, not part of the static equilibrium
         unbalances, model._unbalances = model._unbalances, []
+        model.static_mode = True     # films solve steady (dt = inf) during the static solve
         try:
             ok = mbs.SolveStatic(ss)
         except Exception as e:  # user-function error: report like a run failure
             model._unbalances = unbalances
+            model.static_mode = False
             film, why = self._diagnose(e)
             raise RunUpError(f"static equilibrium failed" + (f" in film '{film}'" if film else "")
                              + f": {why}", time=0.0, film=film, reason=why) from e
         model._unbalances = unbalances
+        model.static_mode = False
         if not ok:
             raise RunUpError("static equilibrium did not converge from the guess "
                              f"(stations at uy = -{s.staticGuess} of the clearance); give a "

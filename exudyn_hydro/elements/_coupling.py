@@ -130,7 +130,13 @@ class Coupling:
 
     # -- helpers ----------------------------------------------------------------------
     def dt(self, t):
-        """Time since the last commit (s); inf (steady film) when none precedes t."""
+        """Time since the last commit (s); inf (steady film) when none precedes t.
+
+        Also inf while the rotor model is in a static solve (``model.static_mode``): the
+        static solver's pinned time would otherwise give the history term a 1e-12 s step.
+        """
+        if getattr(self.model, "static_mode", False):
+            return math.inf
         d = t - self._t_commit
         return d if d > 0.0 else math.inf
 
