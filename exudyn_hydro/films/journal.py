@@ -18,7 +18,7 @@ from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import journal_film as K
 from ..kernels.journal_film import journal_step
 from .supply import FeedHole, AxialGroove, CircumferentialGroove
-from ._base import FilmHistory, FilmConvergenceError
+from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_positive as _positive
 
 

@@ -27,7 +27,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step
-from ._base import FilmHistory, FilmConvergenceError
+from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
 
 TWO_PI = 2.0 * math.pi

@@ -178,12 +178,47 @@ def _residual_restrict(lv, m1, m2, off, ratio, A):
 
 
 @jit
+def _finish_level(lv, m1, m2, off, A):
+    """Make cells without free fine cells identity rows and cut the couplings into them."""
+    c1 = m1[lv]
+    c2 = m2[lv]
+    o = off[lv]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    ACT = A[7]
+    for k in range(o, off[lv + 1]):
+        if ACT[k] == 0.0 or D[k] <= 0.0:
+            D[k] = 1.0
+            W[k] = 0.0
+            E[k] = 0.0
+            S[k] = 0.0
+            N[k] = 0.0
+            ACT[k] = 0.0
+    # couplings into inactive cells carry no correction
+    for i in range(c1):
+        im = i - 1 if i > 0 else c1 - 1
+        ip = i + 1 if i < c1 - 1 else 0
+        for j in range(c2):
+            k = o + i * c2 + j
+            if ACT[o + im * c2 + j] == 0.0:
+                W[k] = 0.0
+            if ACT[o + ip * c2 + j] == 0.0:
+                E[k] = 0.0
+            if j > 0 and ACT[k - 1] == 0.0:
+                S[k] = 0.0
+            if j < c2 - 1 and ACT[k + 1] == 0.0:
+                N[k] = 0.0
+
+
+@jit
 def _galerkin(lv, m1, m2, off, ratio, A):
     """Stencil of level lv+1 = P^T A P of level lv (piecewise-constant P)."""
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
-    c1 = m1[lv + 1]
     c2 = m2[lv + 1]
     oc = off[lv + 1]
     q1 = ratio[lv, 0]
@@ -232,28 +267,7 @@ def _galerkin(lv, m1, m2, off, ratio, A):
                 else:
                     N[kc] += N[k]
             D[kc] += d
-    for k in range(oc, off[lv + 2]):
-        if ACT[k] == 0.0 or D[k] <= 0.0:
-            D[k] = 1.0
-            W[k] = 0.0
-            E[k] = 0.0
-            S[k] = 0.0
-            N[k] = 0.0
-            ACT[k] = 0.0
-    # couplings into inactive cells carry no correction
-    for i in range(c1):
-        im = i - 1 if i > 0 else c1 - 1
-        ip = i + 1 if i < c1 - 1 else 0
-        for j in range(c2):
-            k = oc + i * c2 + j
-            if ACT[oc + im * c2 + j] == 0.0:
-                W[k] = 0.0
-            if ACT[oc + ip * c2 + j] == 0.0:
-                E[k] = 0.0
-            if j > 0 and ACT[k - 1] == 0.0:
-                S[k] = 0.0
-            if j < c2 - 1 and ACT[k + 1] == 0.0:
-                N[k] = 0.0
+    _finish_level(lv + 1, m1, m2, off, A)
 
 
 @jit
@@ -380,28 +394,7 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
                 else:
                     N[kc] += jn
             D[kc] += d
-    c1n = m1[0]
-    for k in range(o, off[1]):
-        if ACT[k] == 0.0 or D[k] <= 0.0:
-            D[k] = 1.0
-            W[k] = 0.0
-            E[k] = 0.0
-            S[k] = 0.0
-            N[k] = 0.0
-            ACT[k] = 0.0
-    for i in range(c1n):
-        im = i - 1 if i > 0 else c1n - 1
-        ip = i + 1 if i < c1n - 1 else 0
-        for j in range(cm2):
-            k = o + i * cm2 + j
-            if ACT[o + im * cm2 + j] == 0.0:
-                W[k] = 0.0
-            if ACT[o + ip * cm2 + j] == 0.0:
-                E[k] = 0.0
-            if j > 0 and ACT[k - 1] == 0.0:
-                S[k] = 0.0
-            if j < cm2 - 1 and ACT[k + 1] == 0.0:
-                N[k] = 0.0
+    _finish_level(0, m1, m2, off, A)
     for lv in range(nl - 1):
         _galerkin(lv, m1, m2, off, ratio, A)
     for lv in range(nl):

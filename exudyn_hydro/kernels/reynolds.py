@@ -31,8 +31,6 @@ the Couette coupling on the tridiagonal band, so each line step is an exact Newt
 that line. film_solve.solve_smooth alternates it with the multigrid correction of
 multigrid.py until the largest pressure update is below tol times the pressure span.
 """
-import numpy as np
-
 from .._jit import jit
 from .tridiag import (thomas, thomas_periodic, thomas_factor, thomas_apply, periodic_factor,
                       periodic_apply)
