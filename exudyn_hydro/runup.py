@@ -8,12 +8,20 @@ any bearings on it) through its speed profile:
    ~25x smaller steps with films and report NaN states as success); one Exudyn thread (two
    hung with Python user functions); step, end time, output and checkpoint periods positive
    and consistent.
-2. **Static equilibrium** (``mbs.SolveStatic``, tolerances 1e-6, one load step, no load
-   factor) from a guess with the journals low in their clearance (``uy = -staticGuess * c``
-   at every rotor station, c the smallest journal clearance), at Omega(t0); the result becomes
-   the initial state, plus an optional velocity perturbation. Gravity and the films enter,
-   the unbalance (a rotating load) does not. From zero the static solve of
-   a floating ring fails (its outer squeeze film has no static stiffness), hence the guess.
+2. **Static equilibrium** at Omega(t0) (``solve_static``): a damped Newton on the rotor
+   object's residual f_gravity + f_user - K q (step limited to a quarter of the clearance /
+   tilt play per iteration, halved while the residual grows or a film fails; accepted only
+   with the residual below ``newtonTolerance`` times the total weight), then Exudyn's
+   ``SolveStatic`` from there only if other objects or loads take part. Guess: semi-floating
+   bushings resting on their housing contact (their outer squeeze film has no static
+   stiffness), journals ``staticGuess`` of the inner clearance low, the shaft straight
+   through them, thrust runners centred. Full-floating rings: the spin angle (no static
+   stiffness) is held and the ring speed solved from the rings' torque balance instead. The
+   films solve steady; gravity and the films enter, the unbalance (a rotating load) does
+   not. A bushing left on its contact is then lifted rigidly with the whole model to
+   ``contactLift`` of its clearance (the dynamic Newton fails on a film floored at a
+   negative gap). The result becomes the initial state, plus an optional velocity
+   perturbation.
 3. **The run** in segments that end at the checkpoint times. Every segment is one
    ``mbs.SolveDynamic`` (generalized-alpha, modified Newton, relative and absolute tolerance
    1e-6; the rotor's pre-step asks for a Jacobian update when Omega moved by > 1 %). Exudyn
@@ -142,6 +150,14 @@ class RunUpSettings:
         Extra metadata for the result header (``model``, ``bearing_model``, ...).
     stationDofs : sequence of str
         Which station coordinates to record, of ``ux, uy, phix, phiy, uz``.
+    contactLift : float or None
+        Start of the run after a static equilibrium in which semi-floating bushings rest on
+        their housing contact (their squeeze film has no static stiffness): the whole model
+        (stations and bodies) is translated rigidly in x, y so that the deepest bushing
+        sits at ``contactLift`` of its outer clearance (inner films, shaft bending and
+        thrust film unchanged); the squeeze film then catches the bushing in the first
+        steps. A film floored at a negative gap (bushing in contact) makes the dynamic
+        Newton fail at once. None: start on the contact.
     """
 
     endTime: float | None = None
@@ -161,6 +177,7 @@ class RunUpSettings:
     progressInterval: float = 2.0
     metadata: dict = field(default_factory=dict)
     stationDofs: tuple = ("ux", "uy")
+    contactLift: float | None = 0.95
 
 
 # ------------------------------------------------------------------------------ films
@@ -529,43 +546,292 @@ class RunUp:
 
     # ---------------------------------------------------------------- static equilibrium
     def _all_nodes(self):
+        """Every node of the rotor object: the stations, then the added bodies (rings,
+        housings) in object dof order."""
         nodes = list(getattr(self.model, "nodes", None) or self.items["nodes"])
-        return nodes
+        return nodes + [n for n in getattr(self.model, "body_nodes", ()) if n not in nodes]
 
     def _node_q(self, configuration=exu.ConfigurationType.Current):
         return [np.array(self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
                                                 configuration=configuration))
                 for n in self._all_nodes()]
 
+    # -- static equilibrium: guess ----------------------------------------------------
+    def _ring_bearings(self):
+        return [b for b in self.bearings.values()
+                if getattr(b, "node", None) is not None and hasattr(b, "inner")
+                and hasattr(b, "outer") and hasattr(b.inner, "dofs")]
+
+    def _support_reactions(self, stations):
+        """Gravity reactions (N, along the gravity direction) of a rigid rotor on supports
+        at ``stations``: force and moment balance of the stations' gravity loads (least
+        norm for more than two supports)."""
+        model = self.model
+        g = np.asarray(getattr(model, "gravity", np.zeros(3)), dtype=float)[:2]
+        gn = float(np.hypot(*g))
+        if gn == 0.0 or not stations:
+            return np.zeros(len(stations)), np.zeros(2)
+        ghat = g / gn
+        z = np.asarray(model.rotor.node_z, dtype=float)
+        fg = np.asarray(model.f_gravity, dtype=float)
+        n = model.rotor.n_nodes
+        w = np.array([fg[DOFS_PER_NODE * i] * ghat[0] + fg[DOFS_PER_NODE * i + 1] * ghat[1]
+                      for i in range(n)])
+        zs = z[list(stations)]
+        A = np.vstack([np.ones(len(stations)), zs])
+        b = np.array([w.sum(), (w * z).sum()])
+        R = np.linalg.lstsq(A, b, rcond=None)[0] if len(stations) > 1 else b[:1]
+        return R, ghat
+
     def _guess(self):
-        """Initial coordinates per node for the static solve: rings low in their housing,
-        every shaft station low in the clearance (inner plus outer for a ring bearing)."""
+        """Initial coordinates per node (stations, then bodies) for the static solve.
+
+        With ``staticGuess`` g > 0: a semi-floating ring (no spin dof) rests on its housing
+        contact (its outer squeeze film has no static stiffness), pressed in by its share
+        of the rotor weight plus its own (inverse of the smooth contact penalty); a
+        full-floating ring (spinning: its outer film carries) sits at g of its outer
+        clearance; the journal sits g of the inner clearance below the ring; a plain
+        journal g of its clearance low. The shaft is a straight line through the journal
+        positions (no bending, tilt = slope), its axial coordinates at zero (thrust runner
+        centred). Directions along gravity (-y without gravity).
+        """
         g = self.settings.staticGuess
         q = self._node_q(exu.ConfigurationType.Initial)
         if g <= 0:
             return q
+        model = self.model
         nodes = self._all_nodes()
-        station_nodes = set(self.items["nodes"])
-        drop = g * self._min_clearance()
-        for b in self.bearings.values():
-            ring_node = getattr(b, "node", None)
-            inner, outer = getattr(b, "inner", None), getattr(b, "outer", None)
-            if ring_node in nodes and inner is not None and outer is not None:
-                c_in = _clearance(getattr(inner, "film", inner)) or 0.0
-                c_out = _clearance(getattr(outer, "film", outer)) or 0.0
-                q[nodes.index(ring_node)][1] = -g * c_out
-                drop = max(drop, g * (c_in + c_out))
-        for i, n in enumerate(nodes):
-            if n in station_nodes:
+        n_st = model.rotor.n_nodes
+        rings = self._ring_bearings()
+        journals = [b for b in self.bearings.values()
+                    if b not in rings and hasattr(getattr(b, "coupling", None), "A")
+                    and getattr(b.coupling, "dofs", np.zeros(0)).size == 4]
+        st_of = {}
+        for b in rings:
+            st_of[id(b)] = int(b.inner.dofs[0]) // DOFS_PER_NODE
+        for b in journals:
+            st_of[id(b)] = int(b.coupling.dofs[0]) // DOFS_PER_NODE
+        sup = rings + journals
+        R, ghat = self._support_reactions([st_of[id(b)] for b in sup])
+        if not np.any(ghat):
+            ghat = np.array([0.0, -1.0])
+        body_index = {n: i for i, n in enumerate(nodes)}
+        pts = []                                   # (z, position of the journal centre)
+        z = np.asarray(model.rotor.node_z, dtype=float)
+        for k, b in enumerate(sup):
+            st = st_of[id(b)]
+            if b in rings:
+                ci, co = b.inner.clearance, b.outer.clearance
+                qr = q[body_index[b.node]]
+                qr[:] = 0.0
+                if getattr(b, "full_floating", False):
+                    r_pos = g * co
+                else:
+                    # load on the bushing contact: its share plus its own weight, at two
+                    # film edges of k/2 each, through the C1 penalty (quadratic below delta)
+                    m_r = float(model.M[b.dofs[0], b.dofs[0]])
+                    F = max(float(R[k]), 0.0) + m_r * float(np.hypot(*model.gravity[:2]))
+                    kc, dl = b.outer.contact_stiffness, b.outer.contact_delta
+                    if kc > 0.0 and F > 0.0:
+                        d = F / kc + 0.5 * dl
+                        if d < dl:
+                            d = math.sqrt(2.0 * dl * F / kc)
+                    else:
+                        d = 0.0
+                    r_pos = co + d
+                qr[0:2] = r_pos * ghat
+                pts.append((z[st], (r_pos + g * ci) * ghat))
+            else:
+                pts.append((z[st], g * b.coupling.clearance * ghat))
+        if not pts:                                # no film bearings: the old guess
+            drop = g * self._min_clearance()
+            for i in range(n_st):
                 q[i][1] = -drop
+            return q
+        zp = np.array([p[0] for p in pts])
+        xy = np.array([p[1] for p in pts])
+        if len(pts) > 1 and np.ptp(zp) > 0:
+            cx = np.polyfit(zp, xy[:, 0], 1)
+            cy = np.polyfit(zp, xy[:, 1], 1)
+        else:
+            cx = np.array([0.0, xy[:, 0].mean()])
+            cy = np.array([0.0, xy[:, 1].mean()])
+        for i in range(n_st):
+            qi = q[i]
+            qi[0] = cx[0] * z[i] + cx[1]
+            qi[1] = cy[0] * z[i] + cy[1]
+            qi[2] = -cy[0]            # (ux + a phi_y, uy - a phi_x) along z
+            qi[3] = cx[0]
+            qi[4] = 0.0
         return q
 
-    def solve_static(self):
-        """Static equilibrium at Omega(0) from the guess; becomes the initial state."""
+    # -- static equilibrium: residual and Newton --------------------------------------
+    def _spin_dofs(self):
+        """Object-local spin-angle dofs of full-floating rings (no static stiffness: held;
+        their rates are unknowns of the torque balance instead)."""
+        out = []
+        for b in self._ring_bearings():
+            if getattr(b, "full_floating", False) and len(b.dofs) > 4:
+                out.append(int(b.dofs[4]))
+        return out
+
+    def _static_residual(self, t, q, v):
+        """r = f_gravity + f_user(t, q, v) - K q - D v over the rotor object's dofs (N, N m):
+        zero at a (steady) equilibrium. The unbalance is left out by the caller."""
+        m = self.model
+        return m.f_gravity + m.rhs(t, q, v) - m.K @ q - m.damping_matrix @ v
+
+    def _static_scales(self):
+        """Per-dof length / angle / rate scales for step limits and convergence."""
+        m = self.model
+        n = m.n_dof
+        journal_c = [c for c in (_clearance(f) for f in self.films.values()
+                                 if "thrust" not in type(f).__name__.lower()) if c]
+        c = min(journal_c) if journal_c else (self._min_clearance() or 1e-4)
+        axial = [b.coupling.bearing.total_clearance for b in self.bearings.values()
+                 if hasattr(getattr(b, "coupling", None), "bearing")]
+        ca = min(axial) if axial else c
+        r_thr = [b.coupling._scale[1] for b in self.bearings.values()
+                 if hasattr(getattr(b, "coupling", None), "bearing")]
+        # tilt scale: the thrust runner's tilt play (gap / outer radius), else c / 0.1 m
+        tilt = min(0.5 * ca / r_thr[0], c / 0.1) if r_thr else c / 0.1
+        s = np.empty(n)
+        for i in range(m.rotor.n_nodes):
+            b = DOFS_PER_NODE * i
+            s[b:b + 5] = (c, c, tilt, tilt, ca)
+        for b in self._ring_bearings():
+            d = np.asarray(b.dofs)
+            s[d[0]] = s[d[1]] = c
+            s[d[2]] = s[d[3]] = tilt
+            if d.size > 4:
+                s[d[4]] = 1.0
+        return s, c
+
+    def _static_newton(self, t0, max_iter=60, max_step=0.25):
+        """Damped Newton on the rotor object's static residual from the node guess.
+
+        Unknowns: every object dof except the full-floating rings' spin angles, whose rates
+        are unknowns instead (torque balance of the ring at steady spin). Each step is
+        limited to ``max_step`` of the per-dof scales (clearance, tilt play) and halved
+        while the scaled residual grows or a film fails. Returns (q, v, info)."""
+        m = self.model
         mbs = self.mbs
-        model = self.model
+        n = m.n_dof
+        q = np.concatenate(self._guess())
+        v = np.zeros(n)
+        spin = self._spin_dofs()
+        if spin:
+            # ring speed guess: Petroff torque balance (concentric films, equal viscosity)
+            om = m.speed_profile.omega(t0)
+            for b in self._ring_bearings():
+                if getattr(b, "full_floating", False) and len(b.dofs) > 4:
+                    gi, go = b.inner.film.geometry, b.outer.film.geometry
+                    k = (go.radius / gi.radius) ** 3 * (go.length / gi.length) \
+                        * (gi.clearance / go.clearance)
+                    v[int(b.dofs[4])] = om / (1.0 + k)
+        free = np.array([i for i in range(n) if i not in spin], dtype=np.int64)
+        spin = np.array(spin, dtype=np.int64)
+        scale, c = self._static_scales()
+        zref = max(float(np.ptp(m.rotor.node_z)), 1e-3)
+        w_res = scale.copy()                    # residual weights: work per scale (J)
+        w_res[spin] = c / zref
+        F_ref = max(float(np.sum(np.abs(m.f_gravity))), 1.0)
+        tol = max(self.settings.newtonTolerance, 1e-9)
+
+        def unknowns_to_state(x):
+            qq, vv = q.copy(), v.copy()
+            qq[free] = x[:free.size]
+            vv[spin] = x[free.size:]
+            return qq, vv
+
+        def residual(x):
+            qq, vv = unknowns_to_state(x)
+            r = self._static_residual(t0, qq, vv)
+            return np.concatenate([r[free], r[spin]])
+
+        def merit(r):
+            return float(np.linalg.norm(r * wx))
+
+        x = np.concatenate([q[free], v[spin]])
+        sx = np.concatenate([scale[free], np.maximum(np.abs(v[spin]), 1.0)])
+        wx = np.concatenate([w_res[free], w_res[spin]])
+        r = residual(x)
+        phi = merit(r)
+        info = {"iterations": 0, "halvings": 0}
+        for it in range(max_iter):
+            qq, vv = unknowns_to_state(x)
+            r_full = self._static_residual(t0, qq, vv)   # base state for the Jacobian
+            Jq = m.K + m.jacobian_user_function(mbs, t0, m.object, qq, vv, 1.0, 0.0)
+            J = np.empty((x.size, x.size))
+            J[:free.size, :free.size] = Jq[np.ix_(free, free)]
+            J[free.size:, :free.size] = Jq[np.ix_(spin, free)]
+            if spin.size:
+                Jv = m.damping_matrix + m.jacobian_user_function(mbs, t0, m.object, qq, vv,
+                                                                0.0, 1.0)
+                J[:free.size, free.size:] = Jv[np.ix_(free, spin)]
+                J[free.size:, free.size:] = Jv[np.ix_(spin, spin)]
+            r = np.concatenate([r_full[free], r_full[spin]])
+            # dr/dx = -J  ->  dx = J^-1 r (scaled columns for conditioning)
+            try:
+                dx = sx * np.linalg.solve(J * sx[None, :], r)
+            except np.linalg.LinAlgError:
+                dx = sx * np.linalg.lstsq(J * sx[None, :], r, rcond=1e-12)[0]
+            big = float(np.max(np.abs(dx / sx)))
+            lam = min(1.0, max_step / big) if big > 0 else 1.0
+            accepted = False
+            for _ in range(12):
+                try:
+                    r_new = residual(x + lam * dx)
+                    ok = np.all(np.isfinite(r_new))
+                except Exception:           # a film that does not converge there
+                    ok = False
+                if ok and (merit(r_new) < phi or lam * big < 1e-3):
+                    accepted = True
+                    break
+                lam *= 0.5
+                info["halvings"] += 1
+            if not accepted:
+                raise RuntimeError(f"static Newton stalled at iteration {it} (no decrease "
+                                   f"of the residual along the Newton step)")
+            x = x + lam * dx
+            r = r_new
+            phi = merit(r)
+            info["iterations"] = it + 1
+            step = lam * big
+            if step < 1e-6 and self._static_converged(r, free, spin, F_ref, zref, tol):
+                break
+        else:
+            raise RuntimeError(f"static Newton did not converge in {max_iter} iterations "
+                               f"(last scaled step {step:.3g})")
+        qq, vv = unknowns_to_state(x)
+        r_full = self._static_residual(t0, qq, vv)
+        info["residual_force"] = float(np.max(np.abs(r_full[free]))) if free.size else 0.0
+        info["residual_torque"] = float(np.max(np.abs(r_full[spin]))) if spin.size else 0.0
+        info["residual_force_ref"] = F_ref
+        return qq, vv, info
+
+    def _static_converged(self, r, free, spin, F_ref, zref, tol):
+        m = self.model
+        # forces (N) against tol * total weight; moments (N m) against tol * weight * span
+        rot = np.zeros(m.n_dof, dtype=bool)
+        for i in range(m.rotor.n_nodes):
+            rot[DOFS_PER_NODE * i + 2: DOFS_PER_NODE * i + 4] = True
+        for b in self._ring_bearings():
+            rot[np.asarray(b.dofs)[2:4]] = True
+        rf = r[:free.size]
+        lim = np.where(rot[free], tol * F_ref * zref, tol * F_ref)
+        if np.any(np.abs(rf) > lim):
+            return False
+        return bool(np.all(np.abs(r[free.size:]) <= tol * F_ref * zref))
+
+    def _exudyn_only_rotor(self):
+        """True if the rotor object is the only object with forces in the mbs (then the
+        rotor residual is the whole static residual)."""
+        sd = self.mbs.systemData
+        return sd.NumberOfObjects() == 1 and sd.NumberOfLoads() == 0
+
+    def _exudyn_solve_static(self):
         s = self.settings
-        self._set_nodes(self._guess(), None)
         ss = exu.SimulationSettings()
         ss.staticSolver.newton.relativeTolerance = s.newtonTolerance
         ss.staticSolver.newton.absoluteTolerance = s.newtonTolerance
@@ -581,39 +847,75 @@ class RunUp:
         ss.parallel.numberOfThreads = 1
         ss.show.computationTime = False
         ss.show.statistics = False
+        return self.mbs.SolveStatic(ss)
+
+    def solve_static(self):
+        """Static equilibrium at Omega(0) from the guess; becomes the initial state.
+
+        A damped Newton on the rotor object's residual (``_static_newton``: step limits in
+        units of the clearances, backtracking; full-floating rings at steady spin, their
+        speed from their torque balance), then -- only if other Exudyn objects or loads
+        take part -- Exudyn's ``SolveStatic`` from there. The result is accepted only if
+        the residual of the rotor object is below ``newtonTolerance`` times the total
+        weight (moments: times the rotor length)."""
+        mbs = self.mbs
+        model = self.model
+        s = self.settings
         t0 = _time.perf_counter()
         # the unbalance is a rotating load, not part of the static equilibrium
         unbalances, model._unbalances = model._unbalances, []
         model.static_mode = True     # films solve steady (dt = inf) during the static solve
         try:
-            ok = mbs.SolveStatic(ss)
-        except Exception as e:  # user-function error: report like a run failure
+            try:
+                q_all, v_all, info = self._static_newton(0.0)
+            except RunUpError:
+                raise
+            except Exception as e:
+                film, why = self._diagnose(e)
+                raise RunUpError("static equilibrium failed" + (f" in film '{film}'" if film
+                                                                 else "") + f": {why}",
+                                 time=0.0, film=film, reason=why) from e
+            nodes = self._all_nodes()
+            sizes = [len(x) for x in self._node_q(exu.ConfigurationType.Initial)]
+            split = np.cumsum(sizes)[:-1]
+            self._set_nodes(np.split(q_all, split), np.split(v_all, split))
+            if not self._exudyn_only_rotor():
+                try:
+                    ok = self._exudyn_solve_static()
+                except Exception as e:
+                    film, why = self._diagnose(e)
+                    raise RunUpError("static equilibrium failed" + (f" in film '{film}'" if
+                                     film else "") + f": {why}", time=0.0, film=film,
+                                     reason=why) from e
+                if not ok:
+                    raise RunUpError("static equilibrium did not converge (Exudyn SolveStatic "
+                                     "from the rotor's own equilibrium); give a better guess "
+                                     "(staticGuess) or initial coordinates", time=0.0,
+                                     reason="SolveStatic failed")
+                q_all = np.concatenate(self._node_q())
+        finally:
             model._unbalances = unbalances
             model.static_mode = False
-            film, why = self._diagnose(e)
-            raise RunUpError(f"static equilibrium failed" + (f" in film '{film}'" if film else "")
-                             + f": {why}", time=0.0, film=film, reason=why) from e
-        model._unbalances = unbalances
-        model.static_mode = False
-        if not ok:
-            raise RunUpError("static equilibrium did not converge from the guess "
-                             f"(stations at uy = -{s.staticGuess} of the clearance); give a "
-                             "better guess (staticGuess) or initial coordinates",
-                             time=0.0, reason="SolveStatic failed")
+        info["film_evaluations"] = {n: int(getattr(b, "film_evaluations", 0))
+                                    for n, b in self.bearings.items()}
+        self.static_info = info
         self.timings["static"] = _time.perf_counter() - t0
-        q = self._node_q()
-        v = [np.zeros_like(x) for x in q]
+        sizes = [len(x) for x in self._node_q(exu.ConfigurationType.Initial)]
+        split = np.cumsum(sizes)[:-1]
+        q = np.split(q_all, split)
+        v = np.split(v_all, split)
         if s.perturbation:
             index = {n: i for i, n in enumerate(self._all_nodes())}
             for st, dv in dict(s.perturbation).items():
                 i = index[self.items["nodes"][st]]
                 v[i][0] += dv[0]
                 v[i][1] += dv[1]
+        self._lift_off_contact(q)
         self._set_nodes(q, v)
         # the films at the equilibrium itself (not a Jacobian perturbation), committed at t0
         qa, va = model.coordinates(exu.ConfigurationType.Initial)
         if model._forces:
-            model.rhs(0.0, qa, np.zeros_like(va))
+            model.rhs(0.0, qa, va)
         for b in self.bearings.values():
             for c in getattr(b, "couplings", ()):
                 c.post_step(mbs, 0.0)
@@ -623,6 +925,33 @@ class RunUp:
                 if getattr(f, "_solved", True):
                     f.commit()
         return q
+
+    def _lift_off_contact(self, q):
+        """Rigid x, y translation of all nodes (in place) that brings the deepest bushing
+        in housing contact to ``contactLift`` of its outer clearance (see RunUpSettings)."""
+        lift = self.settings.contactLift
+        if lift is None:
+            return None
+        nodes = self._all_nodes()
+        index = {n: i for i, n in enumerate(nodes)}
+        best = None
+        for b in self._ring_bearings():
+            if getattr(b, "full_floating", False):
+                continue
+            qr = q[index[b.node]]
+            e = float(np.hypot(qr[0], qr[1]))
+            co = b.outer.clearance
+            if e > lift * co and (best is None or e / co > best[0]):
+                best = (e / co, qr[0:2].copy(), co)
+        if best is None:
+            return None
+        ratio, p, co = best
+        shift = -(1.0 - lift / ratio) * p
+        n_st = self.model.rotor.n_nodes
+        for i, x in enumerate(q):
+            x[0:2] += shift
+        self.static_info["lift"] = [float(shift[0]), float(shift[1])]
+        return shift
 
     def _set_nodes(self, q, v):
         mbs = self.mbs

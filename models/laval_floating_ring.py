@@ -6,9 +6,11 @@ outer film R = 12 mm, L = 10 mm, c = 40 um with a circumferential groove at 2 ba
 0.02 kg, Id = 1e-6, Ip = 2e-6 kg m^2, free to spin (its speed from the two friction
 torques). Half-Sommerfeld films on 24 x 6 cells by default; oil at 90 degC.
 
-No static equilibrium first: the ring's spin angle has no static stiffness, so
-``mbs.SolveStatic`` is singular; the run starts with the rings low in their housings
-(``initialRingPosition``) and the shaft centred, and settles in the first milliseconds.
+Static equilibrium first (``RunUp.solve_static``): the ring's spin angle has no static
+stiffness (``mbs.SolveStatic`` on all coordinates is singular), so the driver holds the
+spin angle and solves instead for the steady ring speed (torque balance of the two films,
+started from ``concentric_speed_ratio``) together with the positions; the run then starts
+from that steady state with the rings spinning at their equilibrium speed.
 
 ``compute(...)`` runs up from 200 to 2000 rad/s and returns the result path and the ring
 speed ratio at the end; ``plot(...)`` writes the figures. The concentric torque balance
@@ -65,20 +67,31 @@ def build(speedProfile, cavitation="half-sommerfeld", grid=(24, 6)):
 
 
 def compute(result_path="results/laval_ffr", run_up_time=0.1, omega=(200.0, 2000.0),
-            progress=False):
+            progress=False, end_time=None):
+    """Run-up from omega[0] to omega[1] (rad/s) in ``run_up_time`` (s); ``end_time`` (s)
+    stops earlier (short test runs). Returns a dict (result path, wall time, steps, ring
+    speed ratios at the end and of the static equilibrium)."""
     sp = LinearRunUp(omega[0], omega[1], run_up_time)
     m = build(sp)
     h = 2 * math.pi / omega[1] / 50
     s = RunUpSettings(stepSize=h, outputPeriod=2 * h, resultPath=result_path,
-                      progress=progress, staticEquilibrium=False,
-                      metadata={"model": "laval_floating_ring"})
+                      progress=progress, staticEquilibrium=True, staticGuess=0.5,
+                      endTime=end_time, metadata={"model": "laval_floating_ring"})
     ru = RunUp(m["mbs"], m["rotor"], s, stations=m["stations"], bearings=m["bearings"])
     t0 = time.perf_counter()
     ru.run()
     from exudyn_hydro.post.results import read_results
     res = read_results(result_path)
     ratio = {n: float(res[f"{n}.ring.omega"][-1] / res["omega"][-1]) for n in m["bearings"]}
-    return {"result_path": str(result_path), "wall_time": time.perf_counter() - t0,
+    wall = time.perf_counter() - t0
+    n_steps = int(round((end_time or run_up_time) / h))
+    return {"result_path": str(result_path), "wall_time": wall, "steps": n_steps,
+            "us_per_step": 1e6 * wall / n_steps,
+            "film_evaluations_per_step": {n: b["bearing"].film_evaluations / n_steps
+                                          for n, b in m["bearings"].items()},
+            "static": dict(getattr(ru, "static_info", {})),
+            "ring_speed_ratio_start": {n: float(res[f"{n}.ring.omega"][0] / res["omega"][0])
+                                       for n in m["bearings"]},
             "ring_speed_ratio_end": ratio, "concentric_speed_ratio": concentric_speed_ratio()}
 
 

@@ -144,8 +144,10 @@ def build(level="V1", speedProfile=None, coarse=True):
 
 
 def compute(level="V1", coarse=True, result_path=None, run_up_time=None, step_size=None,
-            checkpoint_period=None, resume=False, progress=True):
-    """Run-up from 0.1 to 1.0 of OMEGA_MAX; returns a dict (result path, timings)."""
+            checkpoint_period=None, resume=False, progress=True, end_time=None):
+    """Run-up from 0.1 to 1.0 of OMEGA_MAX in ``run_up_time`` (s); ``end_time`` (s) stops
+    earlier (short test runs). Returns a dict (result path, timings, film evaluations per
+    step, the static equilibrium's Newton report)."""
     run_up_time = run_up_time or (0.15 if coarse else 2.0)
     # 50 steps per revolution at the end speed (notes: 1 % orbit error)
     step_size = step_size or 2 * math.pi / OMEGA_MAX / 50
@@ -154,7 +156,7 @@ def compute(level="V1", coarse=True, result_path=None, run_up_time=None, step_si
     m = build(level, sp, coarse)
     s = RunUpSettings(stepSize=step_size, outputPeriod=2 * step_size,
                       checkpointPeriod=checkpoint_period, resultPath=result_path,
-                      progress=progress, staticGuess=0.5,
+                      progress=progress, staticGuess=0.5, endTime=end_time,
                       metadata={"model": "turbocharger", "bearing_model": level,
                                 "cavitation": m["cavitation"],
                                 "grids": GRIDS[coarse], "unbalance": "5 g mm per wheel, 180 deg"})
@@ -166,9 +168,14 @@ def compute(level="V1", coarse=True, result_path=None, run_up_time=None, step_si
     wall = time.perf_counter() - t0
     evals = {n: b["bearing"].film_evaluations for n, b in m["bearings"].items()}
     ftime = sum(b["bearing"].film_time for b in m["bearings"].values())
-    n_steps = int(round(run_up_time / step_size))
+    n_steps = int(round((end_time or run_up_time) / step_size))
     return {"result_path": str(result_path), "level": level, "wall_time": wall,
             "steps": n_steps, "us_per_step": 1e6 * wall / n_steps,
+            # per run step, without the static solve's evaluations
+            "film_evaluations_per_step": {
+                n: (v - getattr(ru, "static_info", {}).get("film_evaluations", {}).get(n, 0))
+                / n_steps for n, v in evals.items()},
+            "static": dict(getattr(ru, "static_info", {})),
             "film_time_share": ftime / wall if wall > 0 else math.nan,
             "film_evaluations": evals, "timings": ru.timings}
 
