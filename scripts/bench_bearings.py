@@ -15,6 +15,10 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
 
     python scripts/bench_bearings.py [--steps 200] [--warmup 50] [--grid 64 16]
                                      [--case all] [--fd central] [--json out.json]
+                                     [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
+
+Counts (evaluations, force and Jacobian calls) are averaged over all steps, warm-up
+included; the median wall time over the timed steps only.
 """
 import argparse
 import json
@@ -104,13 +108,13 @@ def build_sfr(grid, omega=3000.0):
     return SC, mbs, it, bs
 
 
-def run_case(build, grid, steps, step_size, warmup):
+def run_case(build, grid, steps, step_size, warmup, newton=None):
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
     SC, mbs, it, bs = build(grid)
     stamps = []
     AddStepFunction(mbs, postStep=lambda m, t: stamps.append(time.perf_counter()) or True)
     mbs.Assemble()
-    s = RotorSimulationSettings((warmup + steps) * step_size, step_size)
+    s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **(newton or {}))
     model = it["model"]
     t0 = time.perf_counter()
     ok = SolveRotor(mbs, s)
@@ -125,7 +129,8 @@ def run_case(build, grid, steps, step_size, warmup):
             "film_evaluations_per_step": evals / n,
             "film_evaluations_per_step_per_film": evals / n / n_films,
             "film_share": ft / wall, "force_calls_per_step": model.force_calls / n,
-            "jacobian_calls": model.jacobian_calls, "steps": n, "films": n_films}
+            "jacobian_calls": model.jacobian_calls,
+            "jacobians_per_step": model.jacobian_calls / n, "steps": n, "films": n_films}
 
 
 def main():
@@ -134,25 +139,33 @@ def main():
     ap.add_argument("--warmup", type=int, default=50)
     ap.add_argument("--grid", type=int, nargs=2, default=(64, 16))
     ap.add_argument("--case", choices=("jeffcott", "sfr", "all"), default="all")
+    ap.add_argument("--max-mod", type=int, default=None,
+                    help="maxModifiedNewtonIterations (default: RotorSimulationSettings')")
+    ap.add_argument("--rtol", type=float, default=None, help="relative Newton tolerance")
+    ap.add_argument("--atol", type=float, default=None, help="absolute Newton tolerance (N)")
     ap.add_argument("--fd", choices=("central", "forward"), default="central",
                     help="finite-difference scheme of the journal-film Jacobians")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     from exudyn_hydro.elements._coupling import JournalCoupling
     JournalCoupling.fd_scheme = a.fd
-    res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd}
+    newton = {k: v for k, v in (("maxModifiedNewtonIterations", a.max_mod),
+                                 ("newtonTolerance", a.rtol),
+                                 ("absoluteTolerance", a.atol)) if v is not None}
+    res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton}
     cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
             continue
-        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup)
+        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton)
         res[name] = r
         print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
               f"{r['film_evaluations_per_step']:.2f} film evals/step "
               f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films), "
               f"film share {100 * r['film_share']:.0f} %, "
               f"{r['force_calls_per_step']:.2f} force calls/step, "
-              f"{r['jacobian_calls']} Jacobians, ok={r['ok']}")
+              f"{r['jacobians_per_step']:.3f} Jacobians/step ({r['jacobian_calls']}), "
+              f"ok={r['ok']}")
     print(json.dumps(res["versions"]))
     if a.json:
         with open(a.json, "w") as fh:

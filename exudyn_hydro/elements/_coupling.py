@@ -10,7 +10,8 @@ owns
   ``A^T (Fx, Fy, Mx, My)``; friction torques go to spin coordinates where these are dofs;
 * a preallocated kinematics vector (one numba call per evaluation, the film allocates
   nothing);
-* the Jacobian by finite differences (central; forward opt-in) in the relative variables (positions, velocities,
+* the Jacobian by finite differences (central by default; forward opt-in, reusing the
+  residual evaluation at the same state) in the relative variables (positions, velocities,
   spin rates), mapped back by ``B df A`` (the thrust coupling uses central differences);
 * the history bookkeeping: every evaluation within a step starts from the committed field
   (the film does that), ``dt`` passed to the film is the time since the last commit, and
@@ -289,11 +290,15 @@ class JournalCoupling(Coupling):
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in the relative variables.
 
-        ``fd_scheme`` 'central' (default, 16 film solves plus 2 per spin dof) or 'forward'
-        (reuses the residual evaluation just made as base point: 8 plus 1 per spin dof).
-        Forward halves the Jacobian cost (Jeffcott bench: 6.9 instead of ~10 evaluations
-        per film and step) but made the semi-floating ring run with bushing contact fail
-        (step-size collapse), so it is opt-in."""
+        ``fd_scheme`` 'forward' (opt-in: reuses the residual evaluation just made at the
+        same state as base point: 8 film solves plus 1 per spin dof) or 'central' (default, 16
+        plus 2 per spin dof). Forward was once seen to make the semi-floating ring run with bushing
+        contact fail (step-size collapse); with Exudyn's in-step Jacobian refresh
+        (``RotorSimulationSettings``, maxModifiedNewtonIterations=3) it ran both bench
+        cases without step reductions and kept the results within 5e-13 m (Jeffcott) and 8e-11 m (rings; central:
+        6e-11 m) of a full-Newton reference at tolerance 1e-11;
+        it still fails ``test_semi_floating_ring_newton_law_for_the_bushing`` (h = 1e-4 s),
+        so it stays opt-in."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)

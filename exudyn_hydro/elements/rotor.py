@@ -463,13 +463,35 @@ def CreateLinearBearing(mbs, rotorItems, station, stiffness, damping=0.0, tiltSt
             "damping": C}
 
 
-def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonTolerance=1e-6,
-                            sensorWritePeriod=None, verboseMode=0, writeSolutionToFile=False):
+#: Default relative Newton tolerance: the residual must fall to this fraction of the step's
+#: initial (predictor) residual.
+NEWTON_RELATIVE_TOLERANCE = 1e-6
+#: Default absolute Newton tolerance (N, L2 norm of the force residual).
+NEWTON_ABSOLUTE_TOLERANCE = 1e-6
+#: Modified Newton refreshes the Jacobian inside a step after this many iterations.
+MAX_MODIFIED_NEWTON_ITERATIONS = 8
+
+
+def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonTolerance=None,
+                            sensorWritePeriod=None, verboseMode=0, writeSolutionToFile=False,
+                            absoluteTolerance=None,
+                            maxModifiedNewtonIterations=MAX_MODIFIED_NEWTON_ITERATIONS):
     """Generalized-alpha settings that the notes found robust with Python user functions.
 
-    ``endTime`` and ``stepSize`` in s; modified Newton with relative and absolute tolerance
-    ``newtonTolerance``; one Exudyn thread; sensors every ``sensorWritePeriod`` s (default:
-    every step); no solution file unless asked.
+    ``endTime`` and ``stepSize`` in s; one Exudyn thread; sensors every
+    ``sensorWritePeriod`` s (default: every step); no solution file unless asked.
+
+    Newton (modified: the Jacobian is kept across steps): Exudyn stops when the force
+    residual (N) has fallen to ``newtonTolerance`` times the step's initial residual, or
+    below ``absoluteTolerance`` (N); both default to 1e-6 (``newtonTolerance`` alone sets
+    both, as before). A relative tolerance alone is unsafe: at a violent start (initial
+    residual 8e5 N on the film bench) 1e-4 left 1e-2 c errors. The Jacobian is refreshed
+    inside a step once modified Newton has needed more than ``maxModifiedNewtonIterations``
+    iterations (default 8, Exudyn's). 3 cut the film bench's solves per step from 16.1 to
+    12.1 (Jeffcott) and 86.7 to 62.5 (semi-floating rings, with forward-difference film
+    Jacobians; results within 8e-11 m of a full-Newton 1e-11 reference), but made
+    ``test_semi_floating_ring_newton_law_for_the_bushing`` (h = 1e-4 s) fail, as did 5:
+    opt in per run.
     """
     for name, v in (("endTime", endTime), ("stepSize", stepSize)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -481,9 +503,23 @@ def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonToleran
     ti.endTime = float(endTime)
     ti.numberOfSteps = max(1, int(round(endTime / stepSize)))
     ti.generalizedAlpha.spectralRadius = float(spectralRadius)
+    if absoluteTolerance is None:
+        absoluteTolerance = (NEWTON_ABSOLUTE_TOLERANCE if newtonTolerance is None
+                             else newtonTolerance)
+    if newtonTolerance is None:
+        newtonTolerance = NEWTON_RELATIVE_TOLERANCE
+    for name, v in (("newtonTolerance", newtonTolerance),
+                    ("absoluteTolerance", absoluteTolerance)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+    if isinstance(maxModifiedNewtonIterations, bool) or not isinstance(
+            maxModifiedNewtonIterations, (int, np.integer)) or maxModifiedNewtonIterations < 1:
+        raise ValueError(f"maxModifiedNewtonIterations must be an integer >= 1, got "
+                         f"{maxModifiedNewtonIterations!r}")
     ti.newton.useModifiedNewton = True
-    ti.newton.relativeTolerance = newtonTolerance
-    ti.newton.absoluteTolerance = newtonTolerance
+    ti.newton.relativeTolerance = float(newtonTolerance)
+    ti.newton.absoluteTolerance = float(absoluteTolerance)
+    ti.newton.maxModifiedNewtonIterations = int(maxModifiedNewtonIterations)
     ti.verboseMode = int(verboseMode)
     s.parallel.numberOfThreads = 1
     s.solution.file.write = bool(writeSolutionToFile)
