@@ -41,6 +41,7 @@ def _check_static(static, f_ref_rtol=1e-5):
 def test_laval_full_floating_rings_short_run(tmp_path):
     r = laval.compute(result_path=tmp_path / "laval", end_time=0.004)
     res = read_results(r["result_path"])
+    assert res.complete
     _check_finite_and_clearances(res, ("b1", "b2"))
     _check_static(r["static"])
     # the static solve finds the rings' steady spin (torque balance of the two films):
@@ -56,6 +57,7 @@ def test_laval_full_floating_rings_short_run(tmp_path):
 def test_turbocharger_V4_short_run(tmp_path):
     r = tc.compute("V4", result_path=str(tmp_path / "tcV4"), end_time=0.003, progress=False)
     res = read_results(r["result_path"])
+    assert res.complete
     _check_finite_and_clearances(res, ("cs", "ts"))
     _check_static(r["static"])
     # the thrust runner stays in its axial play and tilts far less than it allows
@@ -71,6 +73,7 @@ def test_turbocharger_V4_short_run(tmp_path):
 def test_turbocharger_coarse_runup(tmp_path, level):
     r = tc.compute(level, result_path=str(tmp_path / f"tc{level}"), progress=False)
     res = read_results(r["result_path"])
+    assert res.complete
     _check_finite_and_clearances(res, ("cs", "ts"))
 
 
@@ -79,4 +82,5 @@ def test_turbocharger_coarse_runup(tmp_path, level):
 def test_laval_full_runup(tmp_path):
     r = laval.compute(result_path=tmp_path / "laval_full")
     res = read_results(r["result_path"])
+    assert res.complete
     _check_finite_and_clearances(res, ("b1", "b2"))
