@@ -42,6 +42,10 @@ SPIN_FLOOR = 1.0
 FD_SCHEME = "central"
 #: Smoothing length of the C1 contact penalty (-, of the clearance).
 CONTACT_SMOOTHING = 0.02
+#: The penalty starts CONTACT_ONSET smoothing lengths inside the clearance, so that it
+#: carries the load before the film gap reaches its floor (where the floored film and the
+#: finite-difference squeeze velocities give meaningless pressures).
+CONTACT_ONSET = 2.0
 #: Default contact stiffness per unit bearing length (N/m per m): 1 % of steel's E, a soft
 #: line contact that keeps the penalty resolvable by the implicit step.
 CONTACT_STIFFNESS_PER_LENGTH = 2e9
@@ -80,9 +84,10 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
         x = ex + z * py
         y = ey - z * px
         r = math.hypot(x, y)
-        if r <= clearance:
+        r_contact = clearance - CONTACT_ONSET * delta
+        if r <= r_contact:
             continue
-        fn, _ = smooth_penalty(r - clearance, 0.5 * k, delta)
+        fn, _ = smooth_penalty(r - r_contact, 0.5 * k, delta)
         fx = -fn * x / r
         fy = -fn * y / r
         f[0] += fx

@@ -468,8 +468,12 @@ def CreateLinearBearing(mbs, rotorItems, station, stiffness, damping=0.0, tiltSt
 NEWTON_RELATIVE_TOLERANCE = 1e-6
 #: Default absolute Newton tolerance (N, L2 norm of the force residual).
 NEWTON_ABSOLUTE_TOLERANCE = 1e-6
-#: Modified Newton refreshes the Jacobian inside a step after this many iterations.
-MAX_MODIFIED_NEWTON_ITERATIONS = 8
+#: Modified Newton refreshes the Jacobian inside a step after this many iterations. Film
+#: Jacobians go stale fast (reused they contract only 0.2-0.4 per iteration, fresh 0.015):
+#: 3 cut film evaluations per step by ~25 % against Exudyn's 8 at the same accuracy
+#: (scripts/bench_bearings.py); it needs the contact penalty to start inside the clearance
+#: (elements._coupling.CONTACT_ONSET), else semi-floating bushings on contact fail.
+MAX_MODIFIED_NEWTON_ITERATIONS = 3
 
 
 def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonTolerance=None,
