@@ -27,3 +27,18 @@ def test_readme_bearing_example(tmp_path, monkeypatch):
         if True:
             eps = r[name]
             assert np.all(np.isfinite(eps)) and eps.max() < 1.0 and eps[-1] > 0.01
+
+
+def test_readme_connector_example():
+    text = README.read_text()
+    block = text.split("### Between the markers of your own Exudyn bodies")[1]
+    code = block.split("```python")[1].split("```")[0]
+    env = {}
+    exec(compile(code, "README.md", "exec"), env)
+    from exudyn_hydro.elements import GetConnectorBearings
+    brg = GetConnectorBearings(env["mbs"])
+    assert len(brg) == 2
+    for b in brg:
+        o = b.outputs()
+        assert 0.05 < o["eccentricity"] < 1.0 and o["Fy"] > 0
+        assert o["omega_journal"] < 900.0          # the friction torque brakes the shaft

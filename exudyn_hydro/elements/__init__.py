@@ -4,9 +4,12 @@ from .rotor import (CreateRotor, CreateLinearBearing, RotorModel, AddStepFunctio
 from .bearings import (CreateJournalBearing, CreateSemiFloatingRingBearing,
                        CreateFullFloatingRingBearing, CreateThrustBearing, CreateBearingBody,
                        JournalBearing, RingBearing, ThrustBearing, GetBearings)
+from .connectors import (CreateJournalBearingConnector, CreateThrustBearingConnector,
+                         ConnectorBearing, GetConnectorBearings)
 
 __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction",
            "RotorSimulationSettings", "SolveRotor", "CreateJournalBearing",
            "CreateSemiFloatingRingBearing", "CreateFullFloatingRingBearing",
            "CreateThrustBearing", "CreateBearingBody", "JournalBearing", "RingBearing",
-           "ThrustBearing", "GetBearings"]
+           "ThrustBearing", "GetBearings", "CreateJournalBearingConnector",
+           "CreateThrustBearingConnector", "ConnectorBearing", "GetConnectorBearings"]

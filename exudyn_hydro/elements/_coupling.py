@@ -113,8 +113,9 @@ class Coupling:
 
     kind = "film"
 
-    def __init__(self, model, name, dofs):
+    def __init__(self, model, name, dofs, mbs=None):
         self.model = model
+        self.mbs = model.mbs if model is not None else mbs
         self.name = name
         self.dofs = np.asarray(dofs, dtype=np.int64)
         self.n_local = self.dofs.size
@@ -153,12 +154,12 @@ class Coupling:
         except FilmConvergenceError as e:
             msg = self._fail_message(t, e)
             self.error = msg
-            registry(self.model.mbs)["filmError"] = msg
+            registry(self.mbs)["filmError"] = msg
             raise FilmConvergenceError(msg, e.update, e.residual, e.iterations) from e
         except ValueError as e:
             msg = self._fail_message(t, e)
             self.error = msg
-            registry(self.model.mbs)["filmError"] = msg
+            registry(self.mbs)["filmError"] = msg
             raise FloatingPointError(msg) from e
         self.solve_time += time.perf_counter() - t0
         self.n_solves += 1
@@ -166,8 +167,11 @@ class Coupling:
 
     def _fail_message(self, t, e):
         return (f"exudyn_hydro: bearing '{self.name}' ({self.kind}) failed at t = {t:.9g} s "
-                f"(Omega = {self.model.speed_profile.omega(t):.6g} rad/s): {e}; "
-                f"kinematics {self.kinematics_text()}")
+                f"({self._speed_text(t)}): {e}; kinematics {self.kinematics_text()}")
+
+    def _speed_text(self, t):
+        return f"Omega = {self.model.speed_profile.omega(t):.6g} rad/s"
+
 
     def kinematics_text(self):
         return np.array2string(self._kin, precision=4)
