@@ -73,7 +73,8 @@ from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
 from .rotor.timoshenko import DOFS_PER_NODE
 
-__all__ = ["RunUp", "RunUpSettings", "RunUpError", "collect_films"]
+__all__ = ["RunUp", "RunUpSettings", "RunUpError", "collect_films",
+           "default_absolute_tolerance"]
 
 _IMPLICIT = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
 _STATION_KEYS = ("ux", "uy", "phix", "phiy", "uz")
@@ -84,6 +85,8 @@ _OUTPUT_UNITS = {"eps": "1", "ex": "m", "ey": "m", "Fx": "N", "Fy": "N", "Fz": "
 _FILM_ATTRS = ("film", "coupling", "bearing", "inner", "outer", "innerFilm", "outerFilm",
                "inner_film", "outer_film", "thrust", "compressor", "turbine")
 _SAME_PREFIX = ("film", "coupling", "bearing")
+#: Default absolute Newton tolerance of the run-up steps per newton of total weight.
+ABSOLUTE_TOLERANCE_WEIGHT = 1e-5
 #: Tolerance (s) on the time of an Exudyn restart file against the checkpoint time: the
 #: solver accumulates t by repeated addition of h (drift ~1e-14 s over 1e4 steps).
 _TIME_SLACK = 1e-9
@@ -101,6 +104,19 @@ class RunUpError(RuntimeError):
         self.film = film
         self.reason = reason
         self.results = results
+
+
+def default_absolute_tolerance(mbs, model):
+    """``ABSOLUTE_TOLERANCE_WEIGHT`` times the weight (N) of a rotor object: the rotor's
+    mass plus that of the bodies appended to it (rings, housings), at the model's gravity
+    (9.81 m/s^2 if it has none)."""
+    g = float(np.linalg.norm(getattr(model, "gravity", np.zeros(3))))
+    mass = float(model.rotor.mass)
+    k = model.rotor.n_dof
+    for node in model.body_nodes:
+        mass += float(model.M[k, k])            # a body's first coordinate: x, mass m
+        k += len(mbs.GetNode(node)["referenceCoordinates"])
+    return ABSOLUTE_TOLERANCE_WEIGHT * mass * (g if g > 0 else 9.81)
 
 
 @dataclass
@@ -136,8 +152,15 @@ class RunUpSettings:
     spectralRadius : float
         Generalized-alpha rho_inf (0.9: little numerical damping, robust).
     newtonTolerance : float
-        Relative and absolute Newton tolerance (1e-6: < 1e-7 change of results, the
-        defaults are too strict for film forces).
+        Relative Newton tolerance of the run-up steps (the residual against the step's
+        initial one) and the static solve's tolerance (against the total weight).
+    absoluteTolerance : float or None
+        Absolute Newton tolerance (N) of the run-up steps; None: ``ABSOLUTE_TOLERANCE_WEIGHT``
+        (1e-5) times the total weight of the rotor object (rotor and bearing bodies; at
+        9.81 m/s^2 if the model has no gravity). On the film benches (scripts/
+        bench_bearings.py, 300 steps after a violent release) this cut film solves per
+        step by 20-25 % against 1e-6 N and moved the trajectory by 1e-5 of the
+        clearance, 15-100 times less than halving the time step does.
     solverType : exudyn.DynamicSolverType
         Must be implicit (GeneralizedAlpha or TrapezoidalIndex2).
     numberOfThreads : int
@@ -171,6 +194,7 @@ class RunUpSettings:
     perturbation: dict | None = None
     spectralRadius: float = 0.9
     newtonTolerance: float = 1e-6
+    absoluteTolerance: float | None = None
     solverType: object = exu.DynamicSolverType.GeneralizedAlpha
     numberOfThreads: int = 1
     progress: bool = True
@@ -413,6 +437,12 @@ class RunUp:
                                       and v >= s.stepSize):
                 raise ValueError(f"{name} must be None or a finite number >= stepSize "
                                  f"({s.stepSize} s), got {v!r}")
+        if s.absoluteTolerance is not None and not (
+                isinstance(s.absoluteTolerance, (int, float)) and not isinstance(
+                    s.absoluteTolerance, bool) and math.isfinite(s.absoluteTolerance)
+                and s.absoluteTolerance > 0):
+            raise ValueError(f"absoluteTolerance must be None or a finite number > 0 (N), "
+                             f"got {s.absoluteTolerance!r}")
         if not (isinstance(s.staticGuess, (int, float)) and 0.0 <= s.staticGuess < 1.0):
             raise ValueError(f"staticGuess must lie in [0, 1) (of the clearance), got "
                              f"{s.staticGuess!r}")
@@ -1076,11 +1106,18 @@ class RunUp:
                           force_calls=self.model.force_calls)
         return self.result_stem
 
+    def absolute_tolerance(self):
+        """Absolute Newton tolerance (N) of the run-up steps (see RunUpSettings)."""
+        if self.settings.absoluteTolerance is not None:
+            return float(self.settings.absoluteTolerance)
+        return default_absolute_tolerance(self.mbs, self.model)
+
     def _segment(self, t_a, t_b, continue_restart):
         s = self.settings
         n = max(1, int(round((t_b - t_a) / self._h)))
         sim = RotorSimulationSettings(t_b, self._h, spectralRadius=s.spectralRadius,
-                                      newtonTolerance=s.newtonTolerance)
+                                      newtonTolerance=s.newtonTolerance,
+                                      absoluteTolerance=self.absolute_tolerance())
         ti = sim.timeIntegration
         ti.startTime = float(t_a)
         ti.endTime = float(t_b)

@@ -13,12 +13,13 @@ run; per-step wall times are taken in a post-step function and their median is p
 together with film evaluations per step (force calls plus Jacobian differences), the
 share of wall time spent inside film solves, and Newton force/Jacobian calls.
 
-    python scripts/bench_bearings.py [--steps 200] [--warmup 50] [--grid 64 16]
+    python scripts/bench_bearings.py [--steps 200] [--warmup 200] [--grid 64 16]
                                      [--case all] [--fd central] [--json out.json]
                                      [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
 
-Counts (evaluations, force and Jacobian calls) are averaged over all steps, warm-up
-included; the median wall time over the timed steps only.
+Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
+the timed steps only (after the warm-up, which also covers the violent release: the first
+~100 steps need 5-8 Newton iterations, a running simulation 2); the median wall time too.
 """
 import argparse
 import json
@@ -110,40 +111,58 @@ def build_sfr(grid, omega=3000.0):
 
 def run_case(build, grid, steps, step_size, warmup, newton=None):
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
+    from exudyn_hydro.runup import default_absolute_tolerance
     SC, mbs, it, bs = build(grid)
-    stamps = []
-    AddStepFunction(mbs, postStep=lambda m, t: stamps.append(time.perf_counter()) or True)
-    mbs.Assemble()
-    s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **(newton or {}))
     model = it["model"]
-    t0 = time.perf_counter()
+    stamps, snap = [], {}
+
+    def counters():
+        return {"evals": sum(b.film_evaluations for b in bs),
+                "film_time": sum(b.film_time for b in bs),
+                "force": model.force_calls, "jac": model.jacobian_calls,
+                "clock": time.perf_counter()}
+
+    def post(mbs_, t):
+        stamps.append(time.perf_counter())
+        if len(stamps) == warmup + 1:       # end of the warm-up step: start counting
+            snap.update(counters())
+        return True
+    AddStepFunction(mbs, postStep=post)
+    mbs.Assemble()
+    newton = dict(newton or {})
+    newton.setdefault("absoluteTolerance", default_absolute_tolerance(mbs, model))
+    s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **newton)
     ok = SolveRotor(mbs, s)
-    wall = time.perf_counter() - t0
+    end = counters()
     st = np.diff(np.array(stamps))[warmup:]
-    evals = sum(b.film_evaluations for b in bs)
+    n = len(st)
     n_films = sum(len(b.couplings) for b in bs)
-    ft = sum(b.film_time for b in bs)
-    n = warmup + steps
+    evals = end["evals"] - snap["evals"]
+    wall = end["clock"] - snap["clock"]
     return {"ok": bool(ok), "median_us_per_step": float(np.median(st) * 1e6),
-            "mean_us_per_step_total": wall / n * 1e6,
+            "mean_us_per_step": wall / n * 1e6,
             "film_evaluations_per_step": evals / n,
             "film_evaluations_per_step_per_film": evals / n / n_films,
-            "film_share": ft / wall, "force_calls_per_step": model.force_calls / n,
-            "jacobian_calls": model.jacobian_calls,
-            "jacobians_per_step": model.jacobian_calls / n, "steps": n, "films": n_films}
+            "film_share": (end["film_time"] - snap["film_time"]) / wall,
+            "force_calls_per_step": (end["force"] - snap["force"]) / n,
+            "jacobian_calls": end["jac"] - snap["jac"],
+            "jacobians_per_step": (end["jac"] - snap["jac"]) / n, "steps": n,
+            "films": n_films, "absolute_tolerance": newton["absoluteTolerance"]}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--steps", type=int, default=200)
-    ap.add_argument("--warmup", type=int, default=50)
+    ap.add_argument("--warmup", type=int, default=200)
     ap.add_argument("--grid", type=int, nargs=2, default=(64, 16))
     ap.add_argument("--case", choices=("jeffcott", "sfr", "all"), default="all")
     ap.add_argument("--max-mod", type=int, default=None,
                     help="maxModifiedNewtonIterations (default: RotorSimulationSettings')")
     ap.add_argument("--rtol", type=float, default=None, help="relative Newton tolerance")
-    ap.add_argument("--atol", type=float, default=None, help="absolute Newton tolerance (N)")
-    ap.add_argument("--fd", choices=("central", "forward"), default="central",
+    ap.add_argument("--atol", type=float, default=None,
+                    help="absolute Newton tolerance (N); default: the run-up driver's, "
+                         "1e-5 x the weight")
+    ap.add_argument("--fd", choices=("central", "forward"), default="forward",
                     help="finite-difference scheme of the journal-film Jacobians")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
@@ -165,6 +184,8 @@ def main():
               f"film share {100 * r['film_share']:.0f} %, "
               f"{r['force_calls_per_step']:.2f} force calls/step, "
               f"{r['jacobians_per_step']:.3f} Jacobians/step ({r['jacobian_calls']}), "
+              f"mean {r['mean_us_per_step']:.0f} us/step, "
+              f"atol {r['absolute_tolerance']:.2g} N, "
               f"ok={r['ok']}")
     print(json.dumps(res["versions"]))
     if a.json:

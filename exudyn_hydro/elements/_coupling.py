@@ -10,9 +10,9 @@ owns
   ``A^T (Fx, Fy, Mx, My)``; friction torques go to spin coordinates where these are dofs;
 * a preallocated kinematics vector (one numba call per evaluation, the film allocates
   nothing);
-* the Jacobian by finite differences (central by default; forward opt-in, reusing the
-  residual evaluation at the same state) in the relative variables (positions, velocities,
-  spin rates), mapped back by ``B df A`` (the thrust coupling uses central differences);
+* the Jacobian by finite differences (forward by default, reusing the residual
+  evaluation at the same state; central on request) in the relative variables
+  (positions, velocities, spin rates), mapped back by ``B df A``;
 * the history bookkeeping: every evaluation within a step starts from the committed field
   (the film does that), ``dt`` passed to the film is the time since the last commit, and
   the post-step function commits the film at the accepted state.
@@ -39,7 +39,7 @@ VELOCITY_FLOOR = 1e-3
 SPIN_STEP = 1e-6
 SPIN_FLOOR = 1.0
 #: Default finite-difference scheme of journal-film Jacobians ('central' or 'forward').
-FD_SCHEME = "central"
+FD_SCHEME = "forward"
 #: Smoothing length of the C1 contact penalty (-, of the clearance).
 CONTACT_SMOOTHING = 0.02
 #: The penalty starts CONTACT_ONSET smoothing lengths inside the clearance, so that it
@@ -299,15 +299,13 @@ class JournalCoupling(Coupling):
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in the relative variables.
 
-        ``fd_scheme`` 'forward' (opt-in: reuses the residual evaluation just made at the
-        same state as base point: 8 film solves plus 1 per spin dof) or 'central' (default, 16
-        plus 2 per spin dof). Forward was once seen to make the semi-floating ring run with bushing
-        contact fail (step-size collapse); with Exudyn's in-step Jacobian refresh
-        (``RotorSimulationSettings``, maxModifiedNewtonIterations=3) it ran both bench
-        cases without step reductions and kept the results within 5e-13 m (Jeffcott) and 8e-11 m (rings; central:
-        6e-11 m) of a full-Newton reference at tolerance 1e-11;
-        it still fails ``test_semi_floating_ring_newton_law_for_the_bushing`` (h = 1e-4 s),
-        so it stays opt-in."""
+        ``fd_scheme`` 'forward' (default: reuses the residual evaluation just made at the
+        same state as base point: 8 film solves plus 1 per spin dof) or 'central' (16 plus
+        2 per spin dof). On the semi-floating-ring bench (scripts/bench_bearings.py) both
+        give the same trajectory within 4e-10 m of a full-Newton 1e-10 reference over 250
+        steps of a violent start (the time-step error there is 1.4e-6 m), with 20 % fewer
+        film solves for forward. (Forward once made the semi-floating ring run with
+        bushing contact fail; that ended with the contact onset inside the clearance.)"""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
@@ -418,11 +416,21 @@ class ThrustCoupling(Coupling):
         return self.dofs, self._f
 
     def jacobian(self, t, q, q_t):
+        """(dofs, df/dq, df/dq_t) by finite differences in (uz, tilts) and their rates:
+        forward (6 solves, the residual evaluation at the same state as base point) or
+        central (12), as ``JournalCoupling.fd_scheme``."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
         kin = self._kin
         k0 = kin.copy()
+        central = JournalCoupling.fd_scheme == "central"
+        if central:
+            f0 = None
+        elif self._last_is_base and np.array_equal(k0, self._kin_base):
+            f0 = self.bearing.out[0:3].copy()
+        else:
+            f0 = self._timed_solve(t, dt)[0:3].copy()
         s, r = self._scale
         hx = POSITION_STEP * s
         hv = VELOCITY_STEP * max(abs(k0[3]), VELOCITY_FLOOR)
@@ -432,9 +440,11 @@ class ThrustCoupling(Coupling):
             kin[:] = k0
             kin[j] += steps[j]
             fp = self._timed_solve(t, dt)[0:3].copy()
-            kin[j] -= 2.0 * steps[j]
-            fm = self._timed_solve(t, dt)[0:3]
-            D[:, j] = (fp - fm) / (2.0 * steps[j])
+            if central:
+                kin[j] -= 2.0 * steps[j]
+                D[:, j] = (fp - self._timed_solve(t, dt)[0:3]) / (2.0 * steps[j])
+            else:
+                D[:, j] = (fp - f0) / steps[j]
         kin[:] = k0
         self._last_is_base = False
         return self.dofs, D[:, :3], D[:, 3:]
