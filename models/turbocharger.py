@@ -102,7 +102,12 @@ def ring_films(cavitation, coarse=True):
 
 
 def thrust_bearing(cavitation, coarse=True):
-    """Double-acting thrust bearing (6 tapered-land pads per side)."""
+    """Double-acting thrust bearing (6 tapered-land pads per side).
+
+    Radial unknowns on nodes with the open edges as nodes (``radial='nodes'``): on this
+    bearing the full grid (32 x 10 per pad) then converges F_z, M_x, M_y to 0.7 / 0.8 /
+    0.5 % of the Richardson values, where cell centres were 1.4 / 1.5 / 2.7 % off
+    (``python scripts/bench_thrust.py --case turbocharger --study``)."""
     n_phi, n_r = GRIDS[coarse]["thrust"]
     seg = 2 * math.pi / 6
     geo = eh.ThrustPadGeometry(6, 22e-3, 36e-3, 0.15 * seg, 100e-6, 0.55 * seg, 25e-6,
@@ -111,7 +116,8 @@ def thrust_bearing(cavitation, coarse=True):
     def side():
         return eh.ThrustFilm(geo, eh.DEFAULT_OIL, clearance=15e-6, n_phi=n_phi, n_r=n_r,
                              cavitation=cavitation, supply_pressure=SUPPLY_PRESSURE,
-                             temperature=OIL_TEMPERATURE, periodic_segment=False)
+                             temperature=OIL_TEMPERATURE, periodic_segment=False,
+                             radial="nodes")
     return eh.DoubleActingThrustBearing(side(), side(), total_clearance=30e-6)
 
 

@@ -1,15 +1,27 @@
 """Benchmark: warm-started solve of a double-acting turbocharger thrust bearing (not a test).
 
-2 x 8 taper-land pads, r = 6-12 mm, 150000 rpm, fed grooves at 3 bar, two-phase cavitation.
-Each timed call perturbs the kinematics slightly (as the Newton iterations of an implicit time
-step do) and solves both films from their committed state. Prints the median time per call,
-the grid-convergence of the moments, and the versions; ``--json FILE`` also writes them.
+Cases (``--case``):
+  bench         2 x 8 taper-land pads, r = 6-12 mm, 150000 rpm, fed grooves at 3 bar (feed
+                4.5 deg x 6-8 mm), 30 um total play, two-phase cavitation;
+  turbocharger  the thrust bearing of models/turbocharger.py (2 x 6 tapered-land pads,
+                r = 22-36 mm, 3000 rad/s), two-phase cavitation.
+Kinematics: runner 2 um off centre, tilted (bench 2e-5, 1e-5 rad; turbocharger 1e-5, 5e-6 rad).
 
-    python scripts/bench_thrust.py [--n-phi 24 --n-r 8 --repeat 50 --json out.json]
+Each timed call perturbs the kinematics slightly (as the Newton iterations of an implicit time
+step do) and solves both films from their committed state. Prints the median time per call and
+the errors of the net axial force and moments against a Richardson extrapolation of two fine
+cell-centred grids (refined twice in both directions, second order); ``--study`` also prints
+the grid study behind the default grids; ``--json FILE`` writes the figures.
+
+    python scripts/bench_thrust.py [--case bench] [--n-phi 20 --n-r 14 --radial nodes]
+                                   [--repeat 200] [--study] [--json out.json]
+
+``--n-phi`` is per segment (the ring has n_segments * n_phi cells in the angle).
 """
 import argparse
 import json
 import math
+import os
 import platform
 import statistics
 import sys
@@ -18,79 +30,217 @@ import time
 import numba
 import numpy as np
 
-import exudyn_hydro
-from exudyn_hydro import DEFAULT_OIL
-from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm, DoubleActingThrustBearing
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+import exudyn_hydro  # noqa: E402
+from exudyn_hydro import DEFAULT_OIL  # noqa: E402
+from exudyn_hydro.films.thrust import (ThrustPadGeometry, ThrustFilm,  # noqa: E402
+                                       DoubleActingThrustBearing)
 
 OMEGA = 150000 * 2 * math.pi / 60
 S_TOTAL = 30e-6
 
+#: Per case: default grid (cells per segment in the angle, radial unknowns, radial scheme),
+#: the two fine grids of the Richardson reference (cell-centred; the fed regions' edges on
+#: cell faces), and the grids of ``--study``. The default is the coarsest grid of the study
+#: whose net F_z, M_x and M_y are each within 1 % of the reference.
+CASES = {
+    "bench": dict(
+        grid=(20, 14, "nodes"), ref=((80, 24), (160, 48)),
+        # feed edges at 2.25 / 6.75 deg of 45: faces on them for n_phi = 20 k; feed radius
+        # 8 mm of 6-12: on a face for n_r = 3 k (cells) or a node for n_r + 1 = 3 k (nodes).
+        # Even n_r: the shared multigrid coarsens only even sizes (odd n_r >= ~20 stalls).
+        study=[(10, 12, "cells"), (20, 12, "cells"), (40, 12, "cells"), (80, 12, "cells"),
+               (40, 6, "cells"), (40, 24, "cells"), (40, 48, "cells"), (30, 15, "cells"),
+               (20, 18, "cells"),
+               (10, 8, "nodes"), (20, 8, "nodes"), (40, 8, "nodes"), (80, 8, "nodes"),
+               (20, 2, "nodes"), (20, 5, "nodes"), (20, 11, "nodes"), (20, 23, "nodes"),
+               (30, 8, "nodes"), (20, 14, "nodes")]),
+    "turbocharger": dict(
+        grid=(32, 10, "nodes"), ref=((80, 28), (160, 56)),
+        # feed edges at 2.25 / 6.75 deg of 60: on faces for n_phi = 80 k only (groove,
+        # taper, land for 20 k; any n_phi with angular='aligned'); feed radius 26 mm of
+        # 22-36: n_r = 7 k (cells), n_r + 1 = 7 k (nodes). (16, 6) and (32, 10) cells are
+        # the model's coarse and full GRIDS. The angle converges below second order here
+        # (aligned cells, n_r = 14: F_z changes -17.6, -12.6, -6.7 N from 20 to 160 cells per
+        # pad; first-order F upwinding of the cavitated zone), so the second-order reference
+        # is itself uncertain by ~0.1 % (F_z, M_x) and more in the small M_y. Cells grids
+        # near n_phi = 20 pass partly by cancellation of the angular error (F_z too small)
+        # and the cell-centred radial one (too large), each ~1 % there.
+        study=[(16, 6, "cells"), (32, 10, "cells"), (20, 14, "cells"), (40, 14, "cells"),
+               (80, 14, "cells"), (160, 14, "cells"), (20, 7, "cells"), (20, 28, "cells"),
+               (32, 28, "cells"), (40, 28, "cells"),
+               (20, 14, "cells", "aligned"), (40, 14, "cells", "aligned"),
+               (80, 14, "cells", "aligned"), (160, 14, "cells", "aligned"),
+               (16, 6, "nodes"), (32, 6, "nodes"), (48, 6, "nodes"), (20, 6, "nodes"),
+               (20, 13, "nodes"), (40, 13, "nodes"), (80, 13, "nodes"), (20, 27, "nodes"),
+               (32, 8, "nodes"), (32, 10, "nodes"), (40, 10, "nodes"), (32, 20, "nodes"),
+               (40, 13, "nodes", "aligned")]),
+}
 
-def geometry():
+
+def bench_geometry():
     d = math.radians
     return ThrustPadGeometry(8, 6e-3, 12e-3, d(9), 100e-6, d(27), 20e-6, d(9),
                              feed_width=d(4.5), feed_radii=(6e-3, 8e-3))
 
 
-def bearing(n_phi, n_r, tol):
+geometry = bench_geometry   # name kept for older callers
+
+
+def bearing(n_phi, n_r, tol, radial="cells", case="bench", max_iter=None, angular="uniform"):
+    """The case's double-acting bearing on an (n_phi per segment, n_r) grid."""
+    kw = dict(tol=tol, radial=radial, angular=angular, cavitation="two-phase")
+    if max_iter is not None:
+        kw["max_iter"] = max_iter
+    if case == "bench":
+        def film():
+            return ThrustFilm(bench_geometry(), DEFAULT_OIL, clearance=S_TOTAL / 2, n_phi=n_phi,
+                              n_r=n_r, supply_pressure=3e5, temperature=380.0, **kw)
+        return DoubleActingThrustBearing(film(), film(), S_TOTAL)
+    from models import turbocharger as tc
+    model = tc.thrust_bearing("two-phase").turbine   # geometry, oil and supply of the model
+
     def film():
-        return ThrustFilm(geometry(), DEFAULT_OIL, clearance=S_TOTAL / 2, n_phi=n_phi, n_r=n_r,
-                          cavitation="two-phase", supply_pressure=3e5, temperature=380.0,
-                          tol=tol)
-    return DoubleActingThrustBearing(film(), film(), S_TOTAL)
+        return ThrustFilm(model.geometry, model.lubricant, clearance=model.clearance,
+                          n_phi=n_phi, n_r=n_r, supply_pressure=model.supply_pressure,
+                          temperature=tc.OIL_TEMPERATURE, **kw)
+    return DoubleActingThrustBearing(film(), film(), 2 * model.clearance)
 
 
-def moments(n_phi, n_r, tol):
-    b = bearing(n_phi, n_r, tol)
-    r = b.solve(u=2e-6, tilt_x=2e-5, tilt_y=1e-5, omega=OMEGA)
-    return r.force, r.moment.copy()
+def operating_point(case):
+    """(u m, tilt_x rad, tilt_y rad, omega rad/s) of the case."""
+    if case == "bench":
+        return 2e-6, 2e-5, 1e-5, OMEGA
+    from models import turbocharger as tc
+    return 2e-6, 1e-5, 5e-6, tc.OMEGA_MAX
 
 
-def time_solves(n_phi, n_r, tol, repeat):
-    b = bearing(n_phi, n_r, tol)
-    b.solve(u=2e-6, tilt_x=2e-5, tilt_y=1e-5, omega=OMEGA)
+def loads(n_phi, n_r, radial, case, tol=1e-10, angular="uniform"):
+    """Net (F_z N, M_x N m, M_y N m) of a steady solve."""
+    b = bearing(n_phi, n_r, tol, radial, case, max_iter=20000, angular=angular)
+    u, tx, ty, om = operating_point(case)
+    r = b.solve(u=u, tilt_x=tx, tilt_y=ty, omega=om)
+    if not (r.turbine.converged and r.compressor.converged):
+        raise RuntimeError(f"{case} {n_phi}x{n_r} {radial} {angular} did not converge")
+    return np.array([r.force, r.moment[0], r.moment[1]])
+
+
+def reference(case):
+    """Richardson extrapolation (second order, ratio 2) of the case's two fine grids."""
+    (a1, b1), (a2, b2) = CASES[case]["ref"]
+    f1 = loads(a1, b1, "cells", case)
+    f2 = loads(a2, b2, "cells", case)
+    return f2 + (f2 - f1) / 3.0, f2
+
+
+def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench"):
+    """Median time (s) and iterations (both films) of a perturbed, warm-started solve."""
+    b = bearing(n_phi, n_r, tol, radial, case)
+    u, tx, ty, om = operating_point(case)
+    b.solve(u=u, tilt_x=tx, tilt_y=ty, omega=om)
     b.commit()
     times, iters = [], []
     for k in range(repeat):
         e = 1e-3 * ((k % 7) - 3)
         t0 = time.perf_counter()
-        b.solve_kin(2e-6 * (1 + e), 2e-5 * (1 - e), 1e-5, 1e-4 * e, 0.0, 0.0, OMEGA)
+        b.solve_kin(u * (1 + e), tx * (1 - e), ty, 1e-4 * e, 0.0, 0.0, om)
         times.append(time.perf_counter() - t0)
         iters.append(b.compressor.out[9] + b.turbine.out[9])
     return statistics.median(times), statistics.median(iters)
 
 
+def _err(v, ref):
+    return np.abs(v / ref - 1.0)
+
+
+def study(case, ref):
+    print(f"grid study ({case}): errors of the net loads vs Richardson of "
+          f"{' and '.join(f'{a}x{b}' for a, b in CASES[case]['ref'])} cells/segment (cells)")
+    print(f"  {'n_phi':>5s} {'n_r':>4s} {'radial':>6s} {'angle':>7s} {'c/seg':>6s} {'F_z N':>11s} "
+          f"{'M_x N m':>11s} {'M_y N m':>11s} {'err F_z':>8s} {'err M_x':>8s} {'err M_y':>8s}")
+    rows = {}
+    for entry in CASES[case]["study"]:
+        a, b, rad = entry[:3]
+        ang = entry[3] if len(entry) > 3 else "uniform"
+        try:
+            v = loads(a, b, rad, case, angular=ang)
+        except RuntimeError as exc:
+            print(f"  {a:5d} {b:4d} {rad:>6s} {ang:>7s}  {exc}")
+            continue
+        e = _err(v, ref)
+        ok = "  <1 %" if np.all(e < 0.01) else ""
+        print(f"  {a:5d} {b:4d} {rad:>6s} {ang:>7s} {a * b:6d} {v[0]:11.4f} {v[1]:11.6f} "
+              f"{v[2]:11.6f} {100 * e[0]:7.2f}% {100 * e[1]:7.2f}% {100 * e[2]:7.2f}%{ok}")
+        rows[(a, b, rad, ang)] = v
+    # observed orders of F_z from successive halvings of the spacing in one direction
+    seqs = {}
+    for (a, b, rad, ang) in rows:
+        seqs.setdefault(("angle", b, rad, ang), []).append(a)
+        seqs.setdefault(("radius", a, rad, ang), []).append(b)
+    for (direction, fixed, rad, ang), ns in sorted(seqs.items()):
+        # the spacing halves: n_phi doubles; n_r doubles (cells) or n_r + 1 does (nodes)
+        s = 1 if (direction == "radius" and rad == "nodes") else 0
+        for n0 in sorted(ns):
+            n1, n2 = 2 * (n0 + s) - s, 4 * (n0 + s) - s
+            if n1 not in ns or n2 not in ns:
+                continue
+            if direction == "angle":
+                f = [rows[(n, fixed, rad, ang)][0] for n in (n0, n1, n2)]
+            else:
+                f = [rows[(fixed, n, rad, ang)][0] for n in (n0, n1, n2)]
+            d1, d2 = f[1] - f[0], f[2] - f[1]
+            order = math.log2(abs(d1 / d2)) if d2 != 0 else float("nan")
+            print(f"  observed order of F_z in the {direction} ({rad}, {ang}, "
+                  f"{'n_r' if direction == 'angle' else 'n_phi'} = {fixed}, "
+                  f"{n0}/{n1}/{n2}): {order:.2f}")
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n-phi", type=int, default=30, help="cells per pad in the angle")
-    ap.add_argument("--n-r", type=int, default=15, help="cells across the radius")
+    ap.add_argument("--case", choices=sorted(CASES), default="bench")
+    ap.add_argument("--n-phi", type=int, default=None, help="cells per pad in the angle")
+    ap.add_argument("--n-r", type=int, default=None, help="radial unknowns")
+    ap.add_argument("--radial", choices=("cells", "nodes"), default=None)
     ap.add_argument("--tol", type=float, default=1e-6)
-    ap.add_argument("--repeat", type=int, default=50)
+    ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--study", action="store_true", help="print the grid study")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
-    fz, m = moments(a.n_phi, a.n_r, a.tol)
-    # Richardson extrapolation from the grid refined twice in both directions: the moments
-    # converge at second order (measured successive-difference ratios 3.2-4 on 10x6 .. 80x48)
-    fz2, m2 = moments(2 * a.n_phi, 2 * a.n_r, 1e-9)
-    m_ref = m2 + (m2 - moments(a.n_phi, a.n_r, 1e-9)[1]) / 3.0
-    t, it = time_solves(a.n_phi, a.n_r, a.tol, a.repeat)
+    c = CASES[a.case]
+    n_phi = a.n_phi or c["grid"][0]
+    n_r = a.n_r or c["grid"][1]
+    radial = a.radial or c["grid"][2]
+    ref, fine = reference(a.case)
+    v = loads(n_phi, n_r, radial, a.case, a.tol)
+    e = _err(v, ref)
+    m_err = float(np.linalg.norm(v[1:] - ref[1:]) / np.linalg.norm(ref[1:]))
+    t, it = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case)
+    nseg = bearing(n_phi, n_r, a.tol, radial, a.case).turbine.geometry.n_segments
     res = dict(
-        grid=f"2 x {8 * a.n_phi} x {a.n_r}", tol=a.tol, median_time_s=t, median_iterations=it,
-        force_N=fz, moment_Nm=m.tolist(), moment_error_vs_extrapolated=(
-            float(np.linalg.norm(m - m_ref) / np.linalg.norm(m_ref))),
-        fine_grid=f"Richardson from 2 x {16 * a.n_phi} x {2 * a.n_r}",
+        case=a.case, grid=f"2 x {nseg * n_phi} x {n_r} ({radial})", tol=a.tol,
+        median_time_s=t, median_iterations=it, force_N=v[0], moment_Nm=v[1:].tolist(),
+        reference=ref.tolist(), error_force=e[0], error_moment=e[1:].tolist(),
+        moment_error_vs_extrapolated=m_err,
         exudyn_hydro=exudyn_hydro.__version__, numba=numba.__version__, numpy=np.__version__,
         python=sys.version.split()[0], cpu=platform.processor() or platform.machine())
-    print(f"double-acting thrust bearing, grid {res['grid']}, tol {a.tol:g}")
+    print(f"double-acting thrust bearing ({a.case}), grid {res['grid']}, tol {a.tol:g}")
     print(f"  median time per warm-started solve (both films): {t * 1e6:.0f} us, "
           f"{it:.0f} iterations (both films)")
-    print(f"  net force {fz:.2f} N, moments {m[0]:.5f} {m[1]:.5f} N m; moment error vs "
-          f"{res['fine_grid']}: {100 * res['moment_error_vs_extrapolated']:.2f} %")
+    print(f"  net force {v[0]:.2f} N, moments {v[1]:.5f} {v[2]:.5f} N m")
+    print(f"  reference (Richardson): {ref[0]:.2f} N, {ref[1]:.5f} {ref[2]:.5f} N m; errors "
+          f"F_z {100 * e[0]:.2f} %, M_x {100 * e[1]:.2f} %, M_y {100 * e[2]:.2f} %, "
+          f"|M| {100 * m_err:.2f} %")
     print(f"  exudyn_hydro {res['exudyn_hydro']}, numba {res['numba']}, numpy {res['numpy']}, "
           f"python {res['python']}, cpu {res['cpu']}")
+    if a.study:
+        rows = study(a.case, ref)
+        res["study"] = [dict(n_phi=k[0], n_r=k[1], radial=k[2], angular=k[3], loads=v.tolist())
+                        for k, v in rows.items()]
     if a.json:
         with open(a.json, "w") as fh:
-            json.dump(res, fh, indent=2)
+            json.dump(res, fh, indent=2, default=float)
 
 
 if __name__ == "__main__":

@@ -326,3 +326,148 @@ def test_bad_film_input_and_contact():
     r = f.solve(z=-1e-6, omega_runner=TC_OMEGA, tilt_x=1e-4)
     assert r.contact and r.h_min < 0 and np.isfinite(r.force)
     assert not f.solve(z=15e-6, omega_runner=TC_OMEGA).contact
+
+
+# ---------------------------------------------------------------------------- radial nodes
+def test_cubic_weights_exact():
+    """The radial load weights of radial='nodes' integrate f(r) r dr exactly for cubic f,
+    with and without the end points among the nodes (closed form: int r^(k+1) dr)."""
+    from exudyn_hydro.films.thrust import _cubic_weights
+    a, b = 0.02, 0.05
+    for x in (np.linspace(a, b, 7), np.linspace(a, b, 9)[1:-1], np.array([0.03, 0.04])):
+        w = _cubic_weights(x, a, b)
+        for k in range(4 if len(x) >= 4 else len(x)):
+            exact = (b ** (k + 2) - a ** (k + 2)) / (k + 2)
+            assert (w * x ** k).sum() == pytest.approx(exact, rel=1e-12)
+
+
+def squeeze_annulus(n_r, radial):
+    """Flat annulus a = 20 mm .. b = 40 mm, gap H opening at vz, both edges open (gauge 0),
+    full film, no rotation: (1/r) (r p')' = 12 eta vz / H^3 gives
+        p = C r^2 + A ln r + B,  C = 3 eta vz / H^3,  A = -C (b^2 - a^2) / ln(b / a),
+        B = -C a^2 - A ln a,     W = 2 pi int_a^b p r dr.
+    Returns the relative error of the load."""
+    a, b, H, eta, vz = 0.02, 0.04, 20e-6, 0.01, 1e-3
+    C = 3 * eta * vz / H ** 3
+    A = -C * (b * b - a * a) / math.log(b / a)
+    B = -C * a * a - A * math.log(a)
+
+    def prim(r):
+        return C * r ** 4 / 4 + A * (r * r / 2 * math.log(r) - r * r / 4) + B * r * r / 2
+    W = 2 * math.pi * (prim(b) - prim(a))
+    g = ThrustPadGeometry(4, a, b, 0.0, 0.0, 0.0, 0.0, 2 * math.pi / 4)
+    f = ThrustFilm(g, Lubricant.isoviscous(eta, 850.0), clearance=H, n_phi=8, n_r=n_r,
+                   cavitation="none", periodic_segment=True, centrifugal=False, tol=1e-10,
+                   radial=radial)
+    return f.solve(z=H, vz=vz).force / W - 1
+
+
+def test_radial_nodes_squeeze_annulus():
+    """Cell-centred radii carry the first-order edge flux: load error 2 / n_r^2 as for 1-D
+    Poisson (3.2 % at 8 cells; assert 2.5-4 %). Edge nodes remove it: measured 0.29 % with 3
+    unknowns and 0.064 % with 7, second order (assert < 0.5 %, < 0.1 %, order 1.7-2.5)."""
+    assert 0.025 < squeeze_annulus(8, "cells") < 0.04
+    e3, e7 = abs(squeeze_annulus(3, "nodes")), abs(squeeze_annulus(7, "nodes"))
+    assert e3 < 5e-3
+    assert e7 < 1e-3
+    assert 1.7 < math.log2(e3 / e7) < 2.5
+
+
+def test_radial_nodes_sealed_slider():
+    """Sealed edges under radial='nodes' are control-volume faces: the inclined slider of
+    test_inclined_slider_limit stays within the same 2 %."""
+    K, G, A = 1.2, deg(0.1), deg(0.9)
+    geo = ThrustPadGeometry(NSEG, R_IN, R_OUT, G, 10 * H0, A, K * H0, 0.0, feed_width=G,
+                            edges=("sealed", "sealed"))
+    f = ThrustFilm(geo, Lubricant.isoviscous(ETA, RHO), clearance=H0, n_phi=160, n_r=3,
+                   cavitation="none", periodic_segment=True, centrifugal=False, radial="nodes")
+    res = f.solve(z=H0, omega_runner=OMEGA)
+    B = RC * A
+    W = 6 * ETA * U * B ** 2 / (H0 ** 2 * K ** 2) * (math.log(1 + K) - 2 * K / (2 + K))
+    assert res.force / (NSEG * WIDTH) / W == pytest.approx(1.0, rel=0.02)
+    assert np.allclose(f.r_faces[[0, -1]], [R_IN, R_OUT])
+
+
+@pytest.mark.parametrize("cavitation", ["two-phase", "jfo"])
+def test_radial_nodes_conservation_and_tilt(cavitation):
+    """radial='nodes' on the fed, squeezing, cavitating film: the discrete balance closes to
+    1e-6 of the throughput, and the tilt stiffness keeps the 8-fold isotropy (1e-5)."""
+    f = tc_film(cavitation, p_cavitation=2e4, radial="nodes", n_r=8)
+    f.solve(z=15e-6, omega_runner=TC_OMEGA)
+    f.commit()
+    r = f.solve(z=15e-6, omega_runner=TC_OMEGA, vz=0.05, tilt_x=2e-5, wx=1.0, dt=1e-5)
+    assert r.fraction_min < 0.9
+    assert abs(r.balance_error) < 1e-6 * _throughput(r)
+    if cavitation == "two-phase":
+        f = tc_film(radial="nodes", n_r=8)
+        th = 2e-5
+        kxx = (_moments(f, tilt_x=th)[0] - _moments(f, tilt_x=-th)[0]) / (2 * th)
+        kyy = (_moments(f, tilt_y=th)[1] - _moments(f, tilt_y=-th)[1]) / (2 * th)
+        assert kxx < 0
+        assert kyy == pytest.approx(kxx, rel=1e-5)
+
+
+def test_radial_bad_input():
+    with pytest.raises(ValueError):
+        tc_film(radial="vertex")
+
+
+# ---------------------------------------------------------------------------- aligned angle
+def test_aligned_faces_on_breaks():
+    """angular='aligned' puts faces on the groove, taper and land ends and on the fed
+    region's edges, so the fed cells span exactly feed_width; the cell angles sum to the
+    segment and vary only between pieces."""
+    seg = 2 * math.pi / 6
+    geo = ThrustPadGeometry(6, 22e-3, 36e-3, 0.15 * seg, 100e-6, 0.55 * seg, 25e-6, 0.30 * seg,
+                            feed_width=0.075 * seg, feed_radii=(22e-3, 26e-3))
+    f = ThrustFilm(geo, DEFAULT_OIL, clearance=15e-6, n_phi=20, n_r=6, supply_pressure=3e5,
+                   angular="aligned")
+    faces = f.phi[:20] - 0.5 * f.dphi[:20]
+    for brk in (0.0375 * seg, 0.1125 * seg, 0.15 * seg, 0.70 * seg):
+        assert np.min(np.abs(faces - brk)) < 1e-12
+    assert f.dphi.sum() == pytest.approx(2 * math.pi, rel=1e-12)
+    fed = (f._fixed >= 0).any(axis=1)
+    assert f.dphi[fed].sum() == pytest.approx(6 * geo.feed_width, rel=1e-12)
+    # a uniform grid of 20 cells feeds whole cells: 3 deg instead of 4.5 deg
+    fu = ThrustFilm(geo, DEFAULT_OIL, clearance=15e-6, n_phi=20, n_r=6, supply_pressure=3e5)
+    assert fu.dphi[(fu._fixed >= 0).any(axis=1)].sum() == pytest.approx(6 * math.radians(3))
+
+
+def test_aligned_equals_uniform_when_faces_already_align():
+    """On the tc ring with 20 cells per pad every break already lies on a uniform face: the
+    aligned grid is the same grid and gives the same loads (1e-12)."""
+    ru = tc_film(n_phi=20).solve(z=15e-6, tilt_x=2e-5, omega_runner=TC_OMEGA)
+    ra = tc_film(n_phi=20, angular="aligned").solve(z=15e-6, tilt_x=2e-5, omega_runner=TC_OMEGA)
+    assert ra.force == pytest.approx(ru.force, rel=1e-12)
+    assert ra.moment == pytest.approx(ru.moment, rel=1e-10)
+    assert ra.torque_runner == pytest.approx(ru.torque_runner, rel=1e-12)
+
+
+def test_aligned_rayleigh_step():
+    """The Rayleigh step of test_rayleigh_step_limit on non-uniform aligned cells (the fed
+    tenth of the groove is one piece): load and peak within the same 2 %, and the film's
+    mass balance closes (1e-6 of the Couette flow, the default tolerance)."""
+    G, L = deg(0.5), deg(0.5)
+    fw = G / 10
+    geo = ThrustPadGeometry(NSEG, R_IN, R_OUT, G, H0, 0.0, 0.0, L, feed_width=fw,
+                            feed_offset=fw / 2, edges=("sealed", "sealed"))
+    f = ThrustFilm(geo, Lubricant.isoviscous(ETA, RHO), clearance=H0, n_phi=150, n_r=3,
+                   cavitation="none", periodic_segment=True, centrifugal=False,
+                   angular="aligned")
+    assert f.dphi.max() / f.dphi.min() > 1.01     # really non-uniform
+    res = f.solve(z=H0, omega_runner=OMEGA)
+    h1, h2, B1, B2 = 2 * H0, H0, RC * (G - fw), RC * L
+    ps = 6 * ETA * U * (h1 - h2) / (h1 ** 3 / B1 + h2 ** 3 / B2)
+    pc = res.pressure[:, f.n_r // 2] - f.p_ambient
+    assert pc.max() / ps == pytest.approx(1.0, rel=0.02)
+    assert res.force / (NSEG * WIDTH) / (ps * (B1 + B2) / 2) == pytest.approx(1.0, rel=0.02)
+    # sealed edges, steady: the feed passes (almost) nothing; measure the balance against
+    # the circumferential Couette mass flow of the ring, rho U h0 / 2 * width
+    assert abs(res.balance_error) < 1e-6 * RHO * U * H0 / 2 * WIDTH   # default tol 1e-6
+
+
+def test_aligned_bad_input():
+    with pytest.raises(ValueError):
+        tc_film(angular="nonuniform")
+    with pytest.raises(ValueError):
+        tc_film(n_phi=4, angular="aligned")      # 5 pieces need >= 5 cells

@@ -15,6 +15,10 @@ about the carrier centre, torques about the axis in the sense of increasing phi.
 The generic finite-volume core (``kernels.reynolds``, ``kernels.complementarity``) is shared
 with the journal film; ``kernels.thrust_gap`` supplies polar coefficients that integrate the
 1-D Reynolds equation exactly between cell centres, so steps and tapers need not lie on faces.
+Options of ``ThrustFilm``: ``radial='nodes'`` (edge nodes instead of cell centres across the
+radius: the loads converge with a ~3.6x smaller constant) and ``angular='aligned'`` (faces on
+the profile's breaks and the fed regions' edges); scripts/bench_thrust.py --study has the
+grid study behind them.
 """
 from __future__ import annotations
 
@@ -231,6 +235,61 @@ def _quadrature(a, b, geo, phi0):
     return q, cnt
 
 
+def _aligned_faces(geo, n):
+    """Segment-local face angles (rad, n + 1 from 0 to the segment angle) with faces on the
+    profile's breaks and the fed region's edges; the n cells are shared among the pieces in
+    proportion to their angles (largest remainders), at least one per piece."""
+    S = geo.segment_angle
+    brk = [0.0, geo.groove_angle, geo.groove_angle + geo.taper_angle, S]
+    if geo.feed_width > 0:
+        brk += [geo.feed_center - 0.5 * geo.feed_width, geo.feed_center + 0.5 * geo.feed_width]
+    brk = np.unique(np.clip(brk, 0.0, S))
+    keep = np.concatenate([[True], np.diff(brk) > 1e-12 * S])
+    brk = brk[keep]
+    brk[-1] = S
+    L = np.diff(brk)
+    if n < len(L):
+        raise ValueError(f"angular='aligned' needs n_phi >= {len(L)} (one cell per piece of "
+                         f"the segment), got {n}")
+    share = L / S * n
+    cnt = np.maximum(1, np.floor(share).astype(int))
+    while cnt.sum() > n:          # the minimum of one cell per piece took too many
+        k = int(np.argmax(np.where(cnt > 1, cnt - share, -np.inf)))
+        cnt[k] -= 1
+    while cnt.sum() < n:          # largest remainders get the rest
+        k = int(np.argmax(share - cnt))
+        cnt[k] += 1
+    faces = np.concatenate([np.linspace(a, b, c + 1)[:-1]
+                            for a, b, c in zip(brk[:-1], brk[1:], cnt)])
+    return np.concatenate([faces, [S]])
+
+
+def _cubic_weights(x, lo, hi):
+    """Weights w_k (m^2) with sum_k w_k f(x_k) = int_lo^hi f(r) r dr for f cubic on x.
+
+    Piecewise: on each interval between points (and on [lo, x_0], [x_-1, hi] when the ends
+    are not points) the cubic through the four nearest points, integrated exactly (3-point
+    Gauss of a degree-4 integrand). x increasing, at least 2 points (lower degree below 4).
+    """
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    m = min(4, n)
+    w = np.zeros(n)
+    gx, gw = np.polynomial.legendre.leggauss(3)
+    edges = np.concatenate([[lo] if lo < x[0] else [], x, [hi] if hi > x[-1] else []])
+    for a, b in zip(edges[:-1], edges[1:]):
+        c = 0.5 * (a + b)
+        k0 = int(np.clip(np.searchsorted(x, c) - m // 2, 0, n - m))
+        xs = x[k0:k0 + m]
+        for t, wt in zip(gx, gw):
+            r = c + 0.5 * (b - a) * t
+            for q in range(m):
+                others = np.delete(xs, q)
+                lq = np.prod((r - others) / (xs[q] - others))
+                w[k0 + q] += 0.5 * (b - a) * wt * lq * r
+    return w
+
+
 class ThrustFilm(FilmHistory):
     """A thrust film solved online: warm-started solves, history advanced only by commit().
 
@@ -264,6 +323,28 @@ class ThrustFilm(FilmHistory):
         Include the centrifugal radial flow of eq. (9).
     tol, max_iter, h_floor, on_fail
         As for JournalFilm; the floor defaults to 1e-3 * clearance.
+    radial : str
+        Placement of the n_r radial unknowns. 'cells' (default): n_r equal cells from r_in
+        to r_out, the pressure at their centres, an open edge's pressure acting on the edge
+        face half a cell from the nearest centre, loads by the midpoint rule. Its load
+        error is about 2 / n_r^2 (the edge flux is first-order; measured 1.9 / n_r^2 on the
+        bench_thrust case, as for 1-D Poisson). 'nodes': the unknowns are nodes spaced
+        h, an open edge is itself a node at ambient pressure (h from the nearest unknown,
+        whose control volume ends h/2 from the edge; a sealed edge is the outer face of its
+        control volume, h/2 from the node), fed regions end at their outermost fed node,
+        and the loads integrate a piecewise cubic through the nodes and the edge pressures.
+        This is the vertex-centred scheme: second order without the edge-flux error, so
+        the loads converge with a smaller constant (bench_thrust case: F_z error
+        0.53 / (n_r + 1)^2 against 1.9 / n_r^2 for 'cells'; scripts/bench_thrust.py).
+        The strips between an open edge and its nearest control volume carry no mass
+        balance of their own, so edge flows miss their squeeze term (O(h)).
+    angular : str
+        'uniform' (default): n_phi equal cells per segment. 'aligned': cell faces on every
+        break of the segment (groove, taper and land ends, the fed region's edges), the
+        n_phi cells shared among the pieces in proportion to their angles (at least one
+        each), equal within a piece. Steps and kinks inside a cell are integrated exactly
+        either way; what alignment adds is a fed region of exactly its angular width
+        (a uniform grid feeds the whole cells whose centres lie in it).
     """
 
     KIN_NAMES = KIN_NAMES
@@ -277,7 +358,8 @@ class ThrustFilm(FilmHistory):
     def __init__(self, geometry, lubricant=DEFAULT_OIL, clearance=20e-6, n_phi=24, n_r=8,
                  cavitation="two-phase", periodic_segment=False, supply_pressure=0.0,
                  p_ambient=1e5, p_cavitation=None, temperature=None, centrifugal=True,
-                 tol=C.TOL_DEFAULT, max_iter=C.MAX_ITER_DEFAULT, h_floor=None, on_fail="raise"):
+                 tol=C.TOL_DEFAULT, max_iter=C.MAX_ITER_DEFAULT, h_floor=None, on_fail="raise",
+                 radial="cells", angular="uniform"):
         if not isinstance(geometry, ThrustPadGeometry):
             raise ValueError("geometry must be a ThrustPadGeometry")
         if not isinstance(lubricant, Lubricant):
@@ -296,6 +378,12 @@ class ThrustFilm(FilmHistory):
             raise ValueError(f"max_iter must be an integer >= 1, got {max_iter!r}")
         if on_fail not in ("raise", "flag"):
             raise ValueError("on_fail must be 'raise' or 'flag'")
+        if radial not in ("cells", "nodes"):
+            raise ValueError(f"radial must be 'cells' or 'nodes', got {radial!r}")
+        if angular not in ("uniform", "aligned"):
+            raise ValueError(f"angular must be 'uniform' or 'aligned', got {angular!r}")
+        self.radial = radial
+        self.angular = angular
         self.model = C.cavitation_code(cavitation)
         self.cavitation = C.Cavitation(self.model).name.lower().replace("_", "-")
         self.geometry = geometry
@@ -319,13 +407,56 @@ class ThrustFilm(FilmHistory):
         domain = g.segment_angle * nseg_model
         dphi = domain / n1
         phi0 = g.first_segment_angle
-        self.phi = phi0 + (np.arange(n1) + 0.5) * dphi      #: cell-centre angles (rad)
-        self.r_faces = np.linspace(g.r_in, g.r_out, n2 + 1)  #: radial faces (m)
-        self.r = 0.5 * (self.r_faces[1:] + self.r_faces[:-1])  #: cell-centre radii (m)
-        faces = phi0 + np.arange(n1) * dphi
-        self._qa, self._nqa = _quadrature(faces - 0.5 * dphi, faces, g, phi0)
-        self._qb, self._nqb = _quadrature(faces, faces + 0.5 * dphi, g, phi0)
-        self._qc, self._nqc = _quadrature(faces, faces + dphi, g, phi0)
+        if angular == "uniform":
+            faces = phi0 + np.arange(n1) * dphi
+            self.dphi = np.full(n1, dphi)                    #: cell angles (rad)
+        else:
+            local = _aligned_faces(g, int(n_phi))
+            faces = np.concatenate([phi0 + k * g.segment_angle + local[:-1]
+                                    for k in range(nseg_model)])
+            self.dphi = np.diff(np.concatenate([faces, [phi0 + domain]]))
+        #: cell-centre angles (rad); the uniform form is kept as it was, to the last bit
+        self.phi = (phi0 + (np.arange(n1) + 0.5) * dphi if angular == "uniform"
+                    else faces + 0.5 * self.dphi)
+        dprev = np.roll(self.dphi, 1)
+        # angle between the centres of the neighbours i - 1 and i + 1 (periodic)
+        self._dpc = 0.5 * dprev + self.dphi + 0.5 * np.roll(self.dphi, -1)
+        if angular == "uniform":
+            self._dpc[:] = 2.0 * dphi
+        open_lo, open_hi = g.edges[0] == "open", g.edges[1] == "open"
+        if radial == "cells":
+            self.r_faces = np.linspace(g.r_in, g.r_out, n2 + 1)  #: radial faces (m)
+            self.r = 0.5 * (self.r_faces[1:] + self.r_faces[:-1])  #: cell-centre radii (m)
+            #: radii (m) where the edge pressures act: the edge faces
+            self._redge = np.array([self.r_faces[0], self.r_faces[-1]])
+            self._wp = self.r * np.diff(self.r_faces)     # midpoint rule, r dr (m^2)
+            self._wt = self._wp
+        else:
+            # an open edge is a node (one spacing from the first unknown), a sealed edge
+            # the outer face of the first control volume (half a spacing)
+            e_lo = 1.0 if open_lo else 0.5
+            e_hi = 1.0 if open_hi else 0.5
+            hr = (g.r_out - g.r_in) / (n2 - 1 + e_lo + e_hi)
+            self.r = g.r_in + (e_lo + np.arange(n2)) * hr
+            self.r_faces = np.concatenate([self.r - 0.5 * hr, [self.r[-1] + 0.5 * hr]])
+            if not open_lo:
+                self.r_faces[0] = g.r_in      # exactly the wall (rounding)
+            if not open_hi:
+                self.r_faces[-1] = g.r_out
+            self._redge = np.array([g.r_in if open_lo else self.r_faces[0],
+                                    g.r_out if open_hi else self.r_faces[-1]])
+            # pressure: the open edges are nodes at ambient (gauge 0: their weights drop
+            # out); shear: its edge value is no boundary condition, the end cubics
+            # extrapolate it from the nodes
+            pts = np.concatenate([[g.r_in] if open_lo else [], self.r,
+                                  [g.r_out] if open_hi else []])
+            w = _cubic_weights(pts, g.r_in, g.r_out)
+            k0 = 1 if open_lo else 0
+            self._wp = np.ascontiguousarray(w[k0:k0 + n2])
+            self._wt = _cubic_weights(self.r, g.r_in, g.r_out)
+        self._qa, self._nqa = _quadrature(faces - 0.5 * dprev, faces, g, phi0)
+        self._qb, self._nqb = _quadrature(faces, faces + 0.5 * self.dphi, g, phi0)
+        self._qc, self._nqc = _quadrature(faces, faces + self.dphi, g, phi0)
         self._cs = np.ascontiguousarray(np.stack([np.cos(self.phi), np.sin(self.phi)], axis=1))
 
         T0 = lubricant.T0 if temperature is None else float(temperature)
@@ -342,7 +473,11 @@ class ThrustFilm(FilmHistory):
             seg = np.floor((self.phi - phi0) / g.segment_angle + 1e-12).astype(np.int64)
             ang = np.abs(psi - g.feed_center) <= 0.5 * g.feed_width * (1 + 1e-9)
             r1, r2 = (g.r_in, g.r_out) if g.feed_radii is None else g.feed_radii
-            rad = (self.r >= r1) & (self.r <= r2)
+            if radial == "cells":
+                rad = (self.r >= r1) & (self.r <= r2)
+            else:   # nodes placed on r1 or r2 by the grid are fed (rounding tolerance)
+                tr = 1e-9 * (g.r_out - g.r_in)
+                rad = (self.r >= r1 - tr) & (self.r <= r2 + tr)
             cells = ang[:, None] & rad[None, :]
             for k in range(nseg_model):
                 ck = cells & (seg == k)[:, None]
@@ -350,7 +485,8 @@ class ThrustFilm(FilmHistory):
                     raise ValueError(
                         f"the feed of segment {k} covers no cell centre: n_phi={n_phi}, n_r={n_r} "
                         f"is too coarse for feed_width={g.feed_width:.4g} rad (cell "
-                        f"{dphi:.4g} rad x {(g.r_out - g.r_in) / n2 * 1e3:.3g} mm); refine the grid")
+                        f"{self.dphi.max():.4g} rad x {(g.r_out - g.r_in) / n2 * 1e3:.3g} mm); "
+                        f"refine the grid")
                 self._fixed[ck] = k
             self._pfix[self._fixed >= 0] = self.p_ambient + self.supply_pressure
             self.n_feeds = nseg_model
@@ -361,7 +497,10 @@ class ThrustFilm(FilmHistory):
         self._fmode[fed & ~fed_m] = 2
         rc, rf = self.r, self.r_faces
         self._gmul2 = np.ones((n1, n2 + 1))
-        for jf in range(1, n2):
+        # cells: a fed region starts at its cell faces; nodes: at its outermost fed node,
+        # so node-to-node conductances stay as they are
+        radial_faces = range(1, n2) if radial == "cells" else range(0)
+        for jf in radial_faces:
             lo, hi = fed[:, jf - 1], fed[:, jf]
             self._gmul2[lo & ~hi, jf] = (rc[jf] - rc[jf - 1]) / (rc[jf] - rf[jf])
             self._gmul2[hi & ~lo, jf] = (rc[jf] - rc[jf - 1]) / (rf[jf] - rc[jf - 1])
@@ -438,8 +577,10 @@ class ThrustFilm(FilmHistory):
         if self.periodic_segment:
             self._check_kin(kin)
         self._prepare_step(dt)
-        thrust_step(kin, self._prm, self.r, self.r_faces, self._qa, self._nqa, self._qb,
-                    self._nqb, self._qc, self._nqc, self._fmode, self._gmul2, self._cs, self._eta, self._T, self._p, self._F, self._dF,
+        thrust_step(kin, self._prm, self.dphi, self._dpc, self.r, self.r_faces, self._redge,
+                    self._wp, self._wt, self._qa, self._nqa, self._qb, self._nqb, self._qc,
+                    self._nqc, self._fmode, self._gmul2, self._cs, self._eta, self._T, self._p,
+                    self._F, self._dF,
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                     self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                     self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out, *self._mg)

@@ -7,7 +7,8 @@ finite-volume form of reynolds.py with the polar coefficients of thrust_gap.py.
 
 Parameter vector ``prm``:
     0-15 as in film_solve.py (j = 0 is the inner edge, j = n2 the outer), 16 centrifugal term on (1) / off (0), 17 h_floor (m), 18 inner edge open,
-    19 outer edge open, 20 dphi (rad), 21 scale (segments per modelled domain)
+    19 outer edge open, 20 mean cell angle (rad, informative; the kernels take the cell
+    angles dphi), 21 scale (segments per modelled domain)
 """
 import math
 
@@ -41,20 +42,23 @@ OUT_SIZE = 17
 
 
 @jit
-def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed,
-                pfix, pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats,
-                supply_out, out, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
+def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc, nqc, fmode,
+                gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi, g1, c1,
+                g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, out, m1, m2, off,
+                first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
+    dphi, dpc (n1,): cell angles and angles between the centres of each cell's two
+    neighbours (rad); rc, rf (m): cell-centre and face radii; redge (2,) the radii where
+    the edge pressures act; wp, wt (n2,) the radial load weights (m^2) of thrust_loads.
     Flows, force and torques are multiplied by prm[21] (whole ring from one segment).
     """
     for k in range(kin.shape[0]):
         if not math.isfinite(kin[k]):
             out[OUT_STATUS] = -1.0
             return
-    dphi = prm[20]
-    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qa, nqa,
-                               qb, nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h,
+    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, redge, qa,
+                               nqa, qb, nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h,
                                hdot)
     flows = w1[0, :5]
     solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
@@ -63,7 +67,7 @@ def thrust_step(kin, prm, rc, rf, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, cs, e
                m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext)
     model = int(prm[7])
     scale = prm[21]
-    thrust_loads(p, F, h, eta, kin, rc, rf, cs, dphi, prm[1], prm[2],
+    thrust_loads(p, F, h, eta, kin, rc, wp, wt, cs, dphi, dpc, prm[1], prm[2],
                  model == MODEL_HALF_SOMMERFELD, scale, out)
     for k in range(supply_out.shape[0]):
         supply_out[k] *= scale
