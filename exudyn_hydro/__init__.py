@@ -8,10 +8,11 @@ from .constants import Cavitation, CAVITATION_MODELS
 from .films import (JournalGeometry, JournalFilm, JournalResult, FeedHole, AxialGroove,
                     CircumferentialGroove, FilmConvergenceError, ThrustPadGeometry, ThrustFilm,
                     ThrustResult, DoubleActingThrustBearing, operating_point,
-                    OperatingPoint)
+                    OperatingPoint, rigid_rotor_stability, RigidRotorStability)
 
 __version__ = "0.1.0"
 __all__ = ["Lubricant", "DEFAULT_OIL", "Cavitation", "CAVITATION_MODELS", "JournalGeometry",
            "JournalFilm", "JournalResult", "FeedHole", "AxialGroove", "CircumferentialGroove",
            "FilmConvergenceError", "ThrustPadGeometry", "ThrustFilm", "ThrustResult",
-           "DoubleActingThrustBearing", "operating_point", "OperatingPoint"]
+           "DoubleActingThrustBearing", "operating_point", "OperatingPoint",
+           "rigid_rotor_stability", "RigidRotorStability"]

@@ -299,3 +299,32 @@ def test_bad_film_and_overload():
     f = film(0.02, 32, 8)
     with pytest.raises(ValueError, match="load"):
         operating_point(f, OMEGA, load=1e9, coefficients=False)
+
+
+# ---------------------------------------------------------------------- 4. stability
+def _boundary(gamma2_of_eps, lo, hi):
+    """Eccentricity where gamma^2 changes sign (linear interpolation between lo and hi)."""
+    g_lo, g_hi = gamma2_of_eps(lo), gamma2_of_eps(hi)
+    assert g_lo > 0 > g_hi
+    return lo + (hi - lo) * g_lo / (g_lo - g_hi)
+
+
+def test_short_bearing_stability_boundary():
+    """Lund's criterion on the short pi-film bearing: a rigid rotor is stable for every
+    mass above eps = 0.756 (closed-form coefficients); the film solver's coefficients at
+    L/D = 0.1 put the boundary there too (within 0.01: finite L/D, grid)."""
+    from exudyn_hydro.films.analysis import stability_from_coefficients, rigid_rotor_stability
+    closed = _boundary(lambda e: stability_from_coefficients(
+        *short_coefficients(e)).whirl_ratio_squared, 0.74, 0.78)
+    assert closed == pytest.approx(0.756, abs=0.002)
+    f = film(0.1 * 2 * R, 256, 16)
+    solver = _boundary(lambda e: rigid_rotor_stability(
+        operating_point(f, OMEGA, eccentricity=e)).whirl_ratio_squared, 0.74, 0.78)
+    assert abs(solver - 0.756) < 0.01
+    # below the boundary: critical mass and whirl ratio as from the closed form
+    st = rigid_rotor_stability(operating_point(f, OMEGA, eccentricity=0.3))
+    ref = stability_from_coefficients(*short_coefficients(0.3))
+    assert st.critical_mass_parameter == pytest.approx(ref.critical_mass_parameter, rel=0.03)
+    assert st.whirl_ratio == pytest.approx(ref.whirl_ratio, rel=0.01)
+    assert math.isinf(rigid_rotor_stability(operating_point(f, OMEGA, eccentricity=0.85))
+                      .critical_mass_parameter)

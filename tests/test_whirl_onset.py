@@ -210,6 +210,21 @@ def test_linear_threshold_is_a_hopf_crossing(threshold):
     assert 0.4 < w_th / om_th < 0.56
 
 
+def test_lund_criterion_agrees_with_the_eigenvalues(threshold):
+    """Lund's closed-form threshold (exudyn_hydro.rigid_rotor_stability) from the same K, C
+    at the eigenvalue threshold: critical mass parameter = m c omega^2 / W there, whirl
+    ratio = the eigenvalue's frequency over the speed."""
+    om_th, w_th = threshold
+    W = 0.5 * MASS * GRAVITY
+    op = eh.operating_point(make_film(), om_th, load=W)
+    st = eh.rigid_rotor_stability(op)
+    m_par = 0.5 * MASS * GEOMETRY["clearance"] * om_th ** 2 / W
+    assert st.critical_mass_parameter == pytest.approx(m_par, rel=2e-3)
+    assert st.whirl_ratio == pytest.approx(w_th / om_th, rel=2e-3)
+    assert st.is_stable(0.5 * MASS * 0.98, om_th, W, GEOMETRY["clearance"])
+    assert not st.is_stable(0.5 * MASS * 1.02, om_th, W, GEOMETRY["clearance"])
+
+
 def test_whirl_onset_time_domain_vs_linear(threshold, tmp_path):
     om_th, w_th = threshold
     r = time_domain_onset(om_th, w_th, tmp_path / "whirl")

@@ -512,3 +512,61 @@ def _check_capacity(pos, c, W):
         raise ValueError(f"load {W!r} N drives the journal to eccentricity {eps:.4f} > "
                          f"{EPS_INPUT_MAX}: beyond the range of a film bearing")
     return float(pos[0]), float(pos[1])
+
+
+# ---------------------------------------------------------------------- stability
+@dataclass(frozen=True)
+class RigidRotorStability:
+    """Linear stability of a rigid symmetric rotor on identical films (Lund's criterion).
+
+    A rigid rotor of mass ``2 m`` on two bearings, each carrying W = m g at the operating
+    point, whirls in its cylindrical mode with m s^2 + C s + K = 0 (per bearing). Written
+    with the dimensionless coefficients k_ij = K_ij c / W, c_ij = C_ij c omega / W, the
+    threshold of instability is the purely imaginary root s = i gamma omega, which gives
+
+        k_eq    = (k_xx c_yy + k_yy c_xx - k_xy c_yx - k_yx c_xy) / (c_xx + c_yy)
+        gamma^2 = ((k_xx - k_eq)(k_yy - k_eq) - k_xy k_yx) / (c_xx c_yy - c_xy c_yx)
+        M_crit  = k_eq / gamma^2      (the critical mass parameter m c omega^2 / W)
+
+    gamma is the whirl ratio (whirl frequency / speed) at the threshold. The rotor is
+    stable when m c omega^2 / W < M_crit; where gamma^2 <= 0 or k_eq <= 0 it is stable
+    for every mass (M_crit = inf). J. W. Lund, "The stability of an elastic rotor in
+    journal bearings with flexible, damped supports", J. Appl. Mech. 32 (1965); the short
+    pi-film bearing is stable for every mass above eps = 0.756.
+    """
+
+    stiffness_equivalent: float      #: k_eq (-)
+    whirl_ratio_squared: float       #: gamma^2 (-)
+    whirl_ratio: float               #: gamma (-), NaN where gamma^2 <= 0
+    critical_mass_parameter: float   #: M_crit = m c omega^2 / W at the threshold (-)
+
+    def is_stable(self, mass, speed, load, clearance):
+        """True if a journal mass ``mass`` (kg per bearing) at ``speed`` (rad/s) with the
+        bearing load ``load`` (N) and ``clearance`` (m) lies below the threshold."""
+        return mass * clearance * speed ** 2 / load < self.critical_mass_parameter
+
+
+def rigid_rotor_stability(op):
+    """Lund's stability threshold of a rigid symmetric rotor at an ``OperatingPoint``
+    (computed with ``coefficients=True``); see ``RigidRotorStability``."""
+    if not isinstance(op, OperatingPoint) or op.k_dimless is None or op.c_dimless is None:
+        raise ValueError("op must be an OperatingPoint computed with coefficients=True")
+    return stability_from_coefficients(op.k_dimless, op.c_dimless)
+
+
+def stability_from_coefficients(k, c):
+    """``RigidRotorStability`` from dimensionless 2x2 stiffness ``k`` and damping ``c``."""
+    k = np.asarray(k, dtype=float)
+    c = np.asarray(c, dtype=float)
+    if k.shape != (2, 2) or c.shape != (2, 2) or not (np.all(np.isfinite(k))
+                                                      and np.all(np.isfinite(c))):
+        raise ValueError("k and c must be finite 2x2 arrays (dimensionless coefficients)")
+    (kxx, kxy), (kyx, kyy) = k
+    (cxx, cxy), (cyx, cyy) = c
+    keq = (kxx * cyy + kyy * cxx - kxy * cyx - kyx * cxy) / (cxx + cyy)
+    g2 = ((kxx - keq) * (kyy - keq) - kxy * kyx) / (cxx * cyy - cxy * cyx)
+    stable_always = g2 <= 0.0 or keq <= 0.0
+    return RigidRotorStability(
+        stiffness_equivalent=float(keq), whirl_ratio_squared=float(g2),
+        whirl_ratio=math.sqrt(g2) if g2 > 0 else math.nan,
+        critical_mass_parameter=math.inf if stable_always else float(keq / g2))
