@@ -150,7 +150,14 @@ class RunUpSettings:
         ``{station: (vx, vy)}`` (m/s) added to the initial velocities after the static
         solve: a kick that starts free whirl (e.g. to watch its growth or decay).
     spectralRadius : float
-        Generalized-alpha rho_inf (0.9: little numerical damping, robust).
+        Generalized-alpha rho_inf. 0.6 (default): the stiff squeeze-film modes of light
+        rings (damping / mass ~ 1e5..1e7 1/s, far beyond 1/h) alternate in sign from step
+        to step and decay by rho_inf per step; at 0.9 they took ~65 steps after the
+        static solve with Newton restarts in every step (turbocharger V1: 6.8 film
+        solves per film and step over the first 0.02 s, 3.7 at 0.5, 4.2 at 0.7). The
+        resolved modes are not affected measurably (the whirl-onset test passes at both).
+        Keep 0.9 or more where the spin of a free Exudyn body matters: its numerical
+        dissipation slowed a 900 rad/s rigid body by 1.7e-5 relative in 0.02 s at 0.6.
     newtonTolerance : float
         Relative Newton tolerance of the run-up steps (the residual against the step's
         initial one) and the static solve's tolerance (against the total weight).
@@ -192,7 +199,7 @@ class RunUpSettings:
     staticEquilibrium: bool = True
     staticGuess: float = 0.5
     perturbation: dict | None = None
-    spectralRadius: float = 0.9
+    spectralRadius: float = 0.6
     newtonTolerance: float = 1e-6
     absoluteTolerance: float | None = None
     solverType: object = exu.DynamicSolverType.GeneralizedAlpha
