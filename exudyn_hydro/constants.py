@@ -57,8 +57,10 @@ MAX_ITER_DEFAULT = 5000
 OMEGA_FULL_FILM = 1.0
 #: Over-relaxation of the non-linear two-phase line-Newton sweeps: the fraction F(p) has a
 #: kink at the saturation pressure; a full Newton line step (1.0) oscillates between the
-#: full-film and the degassed branch there, 0.7 converged in every case tried.
-OMEGA_TWO_PHASE = 0.7
+#: full-film and the degassed branch there with lexicographic sweeps, 0.7 converged in
+#: every case tried. With the zebra sweeps 0.8 saves one warm iteration on 64x16 journal
+#: films (6 -> 5) and ~13 % of the cold-start iterations of the thrust segment.
+OMEGA_TWO_PHASE = 0.8
 #: Over-relaxation of point complementarity sweeps (Reynolds, JFO).
 OMEGA_POINT = 1.6
 #: Film thickness floor as a fraction of the nominal clearance: where the surfaces touch,

@@ -54,7 +54,7 @@ class FilmHistory:
         plan = MG.plan_levels(n1, n2)
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
-                    np.zeros((4, n2, n1)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
+                    np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
                     np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(1))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]

@@ -80,14 +80,16 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
     """Iterate point + restricted line + coarse-grid sweeps to convergence (Swift-Stieber or JFO).
 
     mask: int scratch (n1, n2). stats as in film_solve.solve_smooth. Li, Si, Lj: line
-    factor arrays of reynolds.factor_lines (typed scratch; the restricted set changes every
-    iteration, so the lines are assembled, not factored). m1 ... wm: multigrid hierarchy
-    (multigrid.py), here built on the pressurised set of the iteration; R: (n1, n2) scratch.
+    factor arrays of reynolds.factor_lines, scratch of reynolds.sweep_lines here (the
+    restricted set changes, so the lines are assembled, not factored). m1 ... wm:
+    multigrid hierarchy (multigrid.py), built on the pressurised set and rebuilt only when
+    that set changed; R: (n1, n2) scratch.
     """
     n1, n2 = p.shape
     it = 0
     rel = 1.0
     floor = 1.0
+    built = False   # mask holds the previous solve's set until the first rebuild
     for i in range(n1):
         for j in range(n2):
             dF[i, j] = 0.0
@@ -104,20 +106,25 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
         # line sweeps and a coarse correction over the pressurised set (theta = 1,
         # p > p_cav): the other cells are held like supply cells for this part
         nfree = 0
+        changed = False
         for i in range(n1):
             for j in range(n2):
-                if fixed[i, j] >= 0 or p[i, j] <= p_cav or F[i, j] < 1.0:
-                    mask[i, j] = 0
-                else:
-                    mask[i, j] = -1
-                    nfree += 1
+                m = 0 if (fixed[i, j] >= 0 or p[i, j] <= p_cav or F[i, j] < 1.0) else -1
+                if m != mask[i, j]:
+                    changed = True
+                    mask[i, j] = m
+                nfree -= m
         if nfree > 0:
             sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                        F_old, inv_dt, mask, False, T, 0.0, 0.0, 1.0, 1.0, omega_line, w1, w2,
-                        Li, Si, Lj, False)
+                        F_old, inv_dt, mask, False, T, 0.0, 0.0, 1.0, 1.0, omega_line, w2,
+                        Li, Lj)
             nl = m1.shape[0]
-            build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, mask, False,
-                         nl, m1, m2, off, first, ratio, A, wl)
+            # the coarse operators depend on the pressurised set only (F = 1 there, so the
+            # linearised balance is the fixed Poiseuille one): rebuild them when it changed
+            if changed or not built:
+                build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, mask, False,
+                             nl, m1, m2, off, first, ratio, A, wl)
+                built = True
             residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                            F_old, inv_dt, mask, R)
             apply_coarse(p, F, dF, R, mask, False, T, 0.0, 0.0, 1.0, 1.0,

@@ -40,9 +40,10 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     """Iterate line sweeps + multigrid corrections to convergence (full film or two-phase).
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
-    coarse operators are built once per solve. The two-phase Jacobian changes with F(p):
-    lines through degassed cells are assembled at every sweep (fully filled lines reuse
-    the full-film factors) and the coarse operators are rebuilt at every iteration.
+    coarse operators are built once per solve, and R doubles as the scratch of the
+    zebra line solves (reynolds.sweep_linear). The two-phase Jacobian changes with F(p):
+    the line-Newton matrices are assembled at every sweep (reynolds.sweep_lines, with
+    Li, Lj as its scratch) and the coarse operators are rebuilt when the filled set changed.
     m1 ... wm: multigrid level hierarchy (multigrid.py; m1 empty: no coarse correction);
     Li, Si, Lj: line factor scratch (reynolds.factor_lines); R, bsrc: (n1, n2) scratch
     for the residual and the full-film right-hand side (two-phase: the filled-set snapshot).
@@ -50,8 +51,8 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
-    factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
     if not two_phase:
+        factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
         linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                       F_old, inv_dt, fixed, bsrc)
         build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
@@ -64,7 +65,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         if two_phase:
             d = sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                             hdot, F_old, inv_dt, fixed, True, T, r0, alpha_b, p0, T0,
-                            omega, w1, w2, Li, Si, Lj, True)
+                            omega, w2, Li, Lj)
             # the coarse operator only sees fully filled cells, where the Newton matrix is
             # the fixed full-film one: rebuild it only when the filled set has changed
             changed = _filled_set_changed(F, bsrc)
@@ -74,7 +75,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                            F_old, inv_dt, fixed, R)
         else:
-            d = sweep_linear(p, bsrc, g1, g2, fixed, Li, Si, Lj, omega, w1, w2)
+            d = sweep_linear(p, bsrc, g1, g2, fixed, Li, Si, Lj, omega, w2, R)
             linear_residual_field(p, bsrc, g1, g2, fixed, R)
         dc = apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
                           nl, m1, m2, off, first, ratio, A, wl, wm)

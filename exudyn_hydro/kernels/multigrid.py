@@ -21,21 +21,26 @@ coarse cells (no free fine cell) are identity rows (ACT = 0).
 import numpy as np
 
 from .._jit import jit
-from .tridiag import thomas_factor, thomas_apply, periodic_factor, periodic_apply
 from .reynolds import _own_slope_coefficient, _sum_conductance, _apply_update
 
 
 #: Over-correction of the piecewise-constant prolongation. Aggregation coarse spaces
 #: under-represent smooth errors (a constant per aggregate cannot follow a slope), so the
-#: plain correction is too small; 1.6 halved the iterations on 64x16 journal films
-#: (1.0: 26, 1.3: 17, 1.6: 9-10, 1.9: 9-11 warm-started, full film).
+#: plain correction is too small; with lexicographic line sweeps 1.6 halved the iterations
+#: on 64x16 journal films (1.0: 26, 1.3: 17, 1.6: 9-10, 1.9: 9-11 warm-started, full film).
+#: With the zebra sweeps and V(1,1): 1.6 everywhere gives 5 / 5 warm iterations (full film
+#: / two-phase, 64x16) and 7 / 6 on 128x32; 1.8 saves one on 128x32 but diverged on the
+#: cold-started 120x9 thrust segment (1-D coarsening): do not raise it. The
+#: energy-minimising step along the correction is ~1 (Galerkin) and doubled the
+#: iterations: the over-shoot is what the next smoothing sweep needs.
 OVER = 1.6
 #: Line sweeps per level going down / coming up the V-cycle, and on the coarsest grid.
-#: V(1,0) with 4 coarsest sweeps needed the same iterations as V(1,1) on 64x16 journal
-#: films (full film 9-10, two-phase 12 warm) at half the smoothing cost; V(0,1) or 2
-#: coarsest sweeps cost one or two more iterations.
+#: With the lexicographic sweeps V(1,0) with 4 coarsest sweeps needed the same iterations
+#: as V(1,1); with the zebra sweeps V(1,1) saves one to two iterations of the fine cycle
+#: (warm-started 64x16 full film 6 -> 5, jfo 8 -> 7; 128x32 two-phase 8 -> 6), and the
+#: coarse sweeps cost little once the lines run in lockstep.
 PRE_SWEEPS = 1
-POST_SWEEPS = 0
+POST_SWEEPS = 1
 COARSE_SWEEPS = 4
 
 
@@ -71,40 +76,77 @@ def plan_levels(n1, n2, min_cells=16):
 def allocate(plan):
     """Flat level arrays (16, size): D, W, E, S, N, B, X, ACT, then the line factors.
 
-    Rows 8-11: lo, cp, 1/beta, z of the periodic i-lines (level lv, line j stored
-    contiguously at off[lv] + j * m1[lv]); row 12: the Sherman-Morrison scalars of line j
-    at off[lv] + 2 j; rows 13-14: cp, 1/beta of the j-lines (stored like the cells).
+    Row 8: scratch of the line solves; rows 9-11: cp, 1/beta, z of the periodic i-lines
+    (stored like the cells); row 12: the Sherman-Morrison scalars of i-line j at
+    off[lv] + 2 j; rows 13-14: cp, 1/beta of the j-lines (stored like the cells).
     """
     return np.zeros((16, max(plan["size"], 1)))
 
 
 @jit
 def _factor_level(lv, m1, m2, off, A, wl):
-    """Factor the i-lines and j-lines of level lv once per operator (rows 8-14 of A)."""
+    """Factor the i-lines and j-lines of level lv once per operator (rows 9-14 of A).
+
+    Rows 9-11: cp, 1/beta, z of the periodic i-lines and rows 13-14: cp, 1/beta of the
+    j-lines, all stored like the cells; row 12: the Sherman-Morrison scalars of i-line j
+    at off[lv] + 2 j (tridiag.periodic_factor). The lines of one direction are
+    eliminated in lockstep, the inner loop across lines (see reynolds.factor_lines).
+    wl is unused (kept for the call signature).
+    """
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
-    di = wl[1]
-    up = wl[2]
+    D = A[0]
+    W = A[1]
+    E = A[2]
+    S = A[3]
+    N = A[4]
+    icp = A[9]
+    iib = A[10]
+    iz = A[11]
+    sm = A[12]
+    jcp = A[13]
+    jib = A[14]
+    kl = o + (n1 - 1) * n2
     for j in range(n2):
-        t = o + j * n1
-        lo = A[8, t:t + n1]
+        k = o + j
+        gamma = -D[k]
+        sm[o + 2 * j] = W[k] / gamma
+        iib[k] = 1.0 / (D[k] - gamma)
+        icp[k] = E[k] * iib[k]
+        iz[k] = gamma * iib[k]
+        # modified diagonal of the last row, kept in the second scalar until used
+        sm[o + 2 * j + 1] = W[k] * E[kl + j] / gamma
+    for i in range(1, n1):
+        last = i == n1 - 1
+        for j in range(n2):
+            k = o + i * n2 + j
+            dd = D[k] - (sm[o + 2 * j + 1] if last else 0.0)
+            bb = 1.0 / (dd - W[k] * icp[k - n2])
+            iib[k] = bb
+            icp[k] = E[k] * bb
+            iz[k] = ((E[k] if last else 0.0) - W[k] * iz[k - n2]) * bb
+    for i in range(n1 - 2, -1, -1):
+        for j in range(n2):
+            k = o + i * n2 + j
+            iz[k] -= icp[k] * iz[k + n2]
+    for j in range(n2):
+        sm[o + 2 * j + 1] = 1.0 / (1.0 + iz[o + j] + sm[o + 2 * j] * iz[kl + j])
+    for j in range(n2):
         for i in range(n1):
             k = o + i * n2 + j
-            lo[i] = A[1, k]
-            di[i] = A[0, k]
-            up[i] = A[2, k]
-        periodic_factor(n1, lo, di, up, A[9, t:t + n1], A[10, t:t + n1], A[11, t:t + n1],
-                        wl[5], A[12, o + 2 * j:o + 2 * j + 2])
-    for i in range(n1):
-        k0 = o + i * n2
-        thomas_factor(n2, A[3, k0:k0 + n2], A[0, k0:k0 + n2], A[4, k0:k0 + n2],
-                      A[13, k0:k0 + n2], A[14, k0:k0 + n2])
+            bb = 1.0 / (D[k] - (S[k] * jcp[k - 1] if j > 0 else 0.0))
+            jib[k] = bb
+            jcp[k] = N[k] * bb
 
 
 @jit
 def _line_sweeps(lv, m1, m2, off, A, wl, wm):
-    """One line-GS sweep over all i-lines then all j-lines of level lv (in place on X)."""
+    """One zebra line-GS sweep of level lv (in place on X): i-lines, then j-lines.
+
+    Lines of one colour are independent and solved in lockstep (see
+    reynolds.sweep_linear); row 8 of A is the scratch of the line solves.
+    """
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
@@ -114,34 +156,47 @@ def _line_sweeps(lv, m1, m2, off, A, wl, wm):
     N = A[4]
     B = A[5]
     X = A[6]
-    rhs = wl[3]
-    x = wl[4]
-    for j in range(n2):
+    T = A[8]
+    icp = A[9]
+    iib = A[10]
+    iz = A[11]
+    sm = A[12]
+    jcp = A[13]
+    jib = A[14]
+    fac = wm[0]
+    for c in range(2):
         for i in range(n1):
-            k = o + i * n2 + j
-            r = B[k]
-            if j > 0:
-                r -= S[k] * X[k - 1]
-            if j < n2 - 1:
-                r -= N[k] * X[k + 1]
-            rhs[i] = r
-        t = o + j * n1
-        periodic_apply(n1, A[8, t:t + n1], A[9, t:t + n1], A[10, t:t + n1], A[11, t:t + n1],
-                       A[12, o + 2 * j:o + 2 * j + 2], rhs, x)
+            for j in range(c, n2, 2):
+                k = o + i * n2 + j
+                r = (B[k] - (S[k] * X[k - 1] if j > 0 else 0.0)
+                     - (N[k] * X[k + 1] if j < n2 - 1 else 0.0))
+                T[k] = (r - W[k] * T[k - n2]) * iib[k] if i > 0 else r * iib[k]
+        for i in range(n1 - 2, -1, -1):
+            for j in range(c, n2, 2):
+                k = o + i * n2 + j
+                T[k] -= icp[k] * T[k + n2]
+        for j in range(c, n2, 2):
+            fac[j] = (T[o + j] + sm[o + 2 * j] * T[o + (n1 - 1) * n2 + j]) * sm[o + 2 * j + 1]
         for i in range(n1):
-            X[o + i * n2 + j] = x[i]
-    rhs = wm[3]
-    x = wm[4]
-    for i in range(n1):
-        im = i - 1 if i > 0 else n1 - 1
-        ip = i + 1 if i < n1 - 1 else 0
-        k0 = o + i * n2
+            for j in range(c, n2, 2):
+                k = o + i * n2 + j
+                X[k] = T[k] - fac[j] * iz[k]
+    for c in range(2):
         for j in range(n2):
-            k = k0 + j
-            rhs[j] = B[k] - W[k] * X[o + im * n2 + j] - E[k] * X[o + ip * n2 + j]
-        thomas_apply(n2, S[k0:k0 + n2], A[13, k0:k0 + n2], A[14, k0:k0 + n2], rhs, x)
-        for j in range(n2):
-            X[k0 + j] = x[j]
+            for i in range(c, n1, 2):
+                k = o + i * n2 + j
+                km = k - n2 if i > 0 else k + (n1 - 1) * n2
+                kp = k + n2 if i < n1 - 1 else k - (n1 - 1) * n2
+                r = B[k] - W[k] * X[km] - E[k] * X[kp]
+                T[k] = (r - S[k] * T[k - 1]) * jib[k] if j > 0 else r * jib[k]
+        for j in range(n2 - 2, -1, -1):
+            for i in range(c, n1, 2):
+                k = o + i * n2 + j
+                T[k] -= jcp[k] * T[k + 1]
+        for i in range(c, n1, 2):
+            for j in range(n2):
+                k = o + i * n2 + j
+                X[k] = T[k]
 
 
 @jit
@@ -154,6 +209,9 @@ def _residual_restrict(lv, m1, m2, off, ratio, A):
     oc = off[lv + 1]
     q1 = ratio[lv, 0]
     q2 = ratio[lv, 1]
+    # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
+    s1 = q1 >> 1
+    s2 = q2 >> 1
     D = A[0]
     W = A[1]
     E = A[2]
@@ -174,7 +232,7 @@ def _residual_restrict(lv, m1, m2, off, ratio, A):
                 r -= S[k] * X[k - 1]
             if j < n2 - 1:
                 r -= N[k] * X[k + 1]
-            B[oc + (i // q1) * c2 + j // q2] += r
+            B[oc + (i >> s1) * c2 + (j >> s2)] += r
 
 
 @jit
@@ -223,6 +281,9 @@ def _galerkin(lv, m1, m2, off, ratio, A):
     oc = off[lv + 1]
     q1 = ratio[lv, 0]
     q2 = ratio[lv, 1]
+    # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
+    s1 = q1 >> 1
+    s2 = q2 >> 1
     D = A[0]
     W = A[1]
     E = A[2]
@@ -237,14 +298,14 @@ def _galerkin(lv, m1, m2, off, ratio, A):
         N[k] = 0.0
         ACT[k] = 0.0
     for i in range(n1):
-        a1 = i // q1
-        am = (i - 1 if i > 0 else n1 - 1) // q1
-        ap = (i + 1 if i < n1 - 1 else 0) // q1
+        a1 = i >> s1
+        am = (i - 1 if i > 0 else n1 - 1) >> s1
+        ap = (i + 1 if i < n1 - 1 else 0) >> s1
         for j in range(n2):
             k = o + i * n2 + j
             if ACT[k] == 0.0:
                 continue
-            a2 = j // q2
+            a2 = j >> s2
             kc = oc + a1 * c2 + a2
             ACT[kc] = 1.0
             d = D[k]
@@ -257,12 +318,12 @@ def _galerkin(lv, m1, m2, off, ratio, A):
             else:
                 E[kc] += E[k]
             if j > 0:
-                if (j - 1) // q2 == a2:
+                if (j - 1) >> s2 == a2:
                     d += S[k]
                 else:
                     S[kc] += S[k]
             if j < n2 - 1:
-                if (j + 1) // q2 == a2:
+                if (j + 1) >> s2 == a2:
                     d += N[k]
                 else:
                     N[kc] += N[k]
@@ -272,7 +333,7 @@ def _galerkin(lv, m1, m2, off, ratio, A):
 
 @jit
 def _prolong(lv, m1, m2, off, ratio, A):
-    """X of level lv += X of level lv+1 (piecewise constant, active cells)."""
+    """X of level lv += OVER * X of level lv+1 (piecewise constant, active cells)."""
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
@@ -280,13 +341,16 @@ def _prolong(lv, m1, m2, off, ratio, A):
     oc = off[lv + 1]
     q1 = ratio[lv, 0]
     q2 = ratio[lv, 1]
+    # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
+    s1 = q1 >> 1
+    s2 = q2 >> 1
     X = A[6]
     ACT = A[7]
     for i in range(n1):
         for j in range(n2):
             k = o + i * n2 + j
             if ACT[k] != 0.0:
-                X[k] += OVER * X[oc + (i // q1) * c2 + j // q2]
+                X[k] += OVER * X[oc + (i >> s1) * c2 + (j >> s2)]
 
 
 @jit
@@ -331,6 +395,9 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
     n1, n2 = p.shape
     q1 = first[0]
     q2 = first[1]
+    # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
+    s1 = q1 >> 1
+    s2 = q2 >> 1
     cm2 = m2[0]
     o = off[0]
     D = A[0]
@@ -349,13 +416,13 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
-        a1 = i // q1
-        am = im // q1
-        ap = ip // q1
+        a1 = i >> s1
+        am = im >> s1
+        ap = ip >> s1
         for j in range(n2):
             if not _takes_correction(fixed, F, i, j, two_phase):
                 continue
-            a2 = j // q2
+            a2 = j >> s2
             kc = o + a1 * cm2 + a2
             ACT[kc] = 1.0
             d = _sum_conductance(i, j, g1, g2)
@@ -384,12 +451,12 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
                 else:
                     E[kc] += je
             if j > 0 and _takes_correction(fixed, F, i, j - 1, two_phase):
-                if (j - 1) // q2 == a2:
+                if (j - 1) >> s2 == a2:
                     d += js
                 else:
                     S[kc] += js
             if j < n2 - 1 and _takes_correction(fixed, F, i, j + 1, two_phase):
-                if (j + 1) // q2 == a2:
+                if (j + 1) >> s2 == a2:
                     d += jn
                 else:
                     N[kc] += jn
@@ -413,6 +480,9 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
     n1, n2 = p.shape
     q1 = first[0]
     q2 = first[1]
+    # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
+    s1 = q1 >> 1
+    s2 = q2 >> 1
     cm2 = m2[0]
     o = off[0]
     B = A[5]
@@ -420,9 +490,9 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
     for k in range(o, off[1]):
         B[k] = 0.0
     for i in range(n1):
-        a1 = i // q1
+        a1 = i >> s1
         for j in range(n2):
-            kc = o + a1 * cm2 + j // q2
+            kc = o + a1 * cm2 + (j >> s2)
             if ACT[kc] == 0.0 or not _takes_correction(fixed, F, i, j, two_phase):
                 continue
             B[kc] -= R[i, j]
@@ -431,9 +501,9 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
     big = 0.0
     for i in range(n1):
         for j in range(n2):
-            if ACT[o + (i // q1) * cm2 + j // q2] != 0.0 and _takes_correction(fixed, F, i, j,
+            if ACT[o + (i >> s1) * cm2 + (j >> s2)] != 0.0 and _takes_correction(fixed, F, i, j,
                                                                              two_phase):
-                dlt = OVER * X[o + (i // q1) * cm2 + j // q2]
+                dlt = OVER * X[o + (i >> s1) * cm2 + (j >> s2)]
                 c = _apply_update(p, F, dF, i, j, dlt, two_phase, T, r0, alpha_b, p0, T0)
                 if c > big:
                     big = c

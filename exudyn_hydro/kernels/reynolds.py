@@ -25,15 +25,15 @@ The boundary faces j = 0 and j = n2 connect to the boundary pressures pb_lo[i], 
 through g2[:, 0] and g2[:, n2] (zero for a sealed edge); fluid entering through them has
 fraction Fb_lo / Fb_hi.
 
-The smoother is a non-linear line Gauss-Seidel: one Newton step on every line of index i
-(a periodic tridiagonal system), then on every line of index j (tridiagonal). Upwinding puts
-the Couette coupling on the tridiagonal band, so each line step is an exact Newton step of
-that line. film_solve.solve_smooth alternates it with the multigrid correction of
+The smoother is a non-linear zebra line Gauss-Seidel: one Newton step on every line of
+index i (a periodic tridiagonal system), even j first, then odd j; then on every line of
+index j (tridiagonal), even i, then odd i. Upwinding puts the Couette coupling on the
+tridiagonal band, so each line step is an exact Newton step of that line. The lines of one
+colour are independent, so they are eliminated in lockstep (the inner loops run across
+lines), which hides the latency of the tridiagonal recurrences. film_solve.solve_smooth alternates it with the multigrid correction of
 multigrid.py until the largest pressure update is below tol times the pressure span.
 """
 from .._jit import jit
-from .tridiag import (thomas, thomas_periodic, thomas_factor, thomas_apply, periodic_factor,
-                      periodic_apply)
 from .two_phase import fraction_and_slope
 
 MODEL_NONE = 0
@@ -128,164 +128,200 @@ def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
 
 @jit
 def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, w1, w2,
-                Li, Si, Lj, factored):
-    """One line-Newton sweep over all i-lines then all j-lines; returns the largest |dp| (Pa).
+                F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, w2, Li, Lj):
+    """One zebra line-Newton sweep: i-lines of even then odd j, j-lines of even then odd i.
 
-    w1: scratch (8, n1), w2: scratch (8, n2). With ``factored`` the full-film line
-    matrices factored by factor_lines into Li, Si, Lj are used for every line on which
-    they are the Newton matrix (all lines of a full-film solve; the fully filled lines,
-    dF = 0, of a two-phase solve); other lines are assembled and solved here.
+    Returns the largest |dp| (Pa). On every line one Newton step of the line's balance
+    (the couplings to other lines frozen) is solved as a tridiagonal (i-lines: periodic)
+    system, assembled at the current (p, F, dF). Lines of one colour couple only to the
+    other colour, so they are assembled and eliminated in lockstep (inner loops across
+    lines): one line alone is a chain of dependent divisions (~30 cycles per row),
+    independent lines overlap. Li (4, n1, n2) and Lj (3, n1, n2) are scratch here
+    (elimination factors, right-hand sides and the Sherman-Morrison vector), w2 (8, n2).
+    Cells with fixed >= 0 are held (identity rows).
     """
     n1, n2 = p.shape
     big = 0.0
-    lo = w1[0]
-    di = w1[1]
-    up = w1[2]
-    rhs = w1[3]
-    x = w1[4]
-    for j in range(n2):
-        nfree = 0
-        use_f = factored
-        if two_phase and use_f:
-            for i in range(n1):
-                if dF[i, j] != 0.0:
-                    use_f = False
-                    break
+    cp = Li[0]
+    x = Li[1]
+    z = Li[2]
+    gam = w2[0]
+    alp = w2[1]
+    fac = w2[2]
+    for c in range(2):
         for i in range(n1):
-            if fixed[i, j] >= 0:
-                lo[i] = 0.0
-                up[i] = 0.0
-                di[i] = 1.0
-                rhs[i] = 0.0
-                continue
-            nfree += 1
             im = i - 1 if i > 0 else n1 - 1
             ip = i + 1 if i < n1 - 1 else 0
-            rhs[i] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                                    a_st, h, hdot, F_old, inv_dt)
-            if use_f:
-                continue
-            dd = _sum_conductance(i, j, g1, g2)
-            ll = -g1[i, j]
-            uu = -g1[ip, j]
-            if two_phase:
-                dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
-                if c1[i, j] > 0.0:
-                    ll -= c1[i, j] * dF[im, j]
-                if c1[ip, j] < 0.0:
-                    uu += c1[ip, j] * dF[ip, j]
-                # a closing gap can make the storage slope negative; keep the line
-                # diagonally dominant so the Newton step stays a contraction
-                dmin = abs(ll) + abs(uu)
-                if dd < dmin:
-                    dd = dmin + 1e-30
-            lo[i] = ll
-            di[i] = dd
-            up[i] = uu
-        if nfree == 0:
-            continue
-        if use_f:
-            periodic_apply(n1, Li[0, j], Li[1, j], Li[2, j], Li[3, j], Si[j], rhs, x)
-        else:
-            thomas_periodic(n1, lo, di, up, rhs, x, w1[5], w1[6], w1[7])
+            last = i == n1 - 1
+            for j in range(c, n2, 2):
+                if fixed[i, j] >= 0:
+                    ll = 0.0
+                    uu = 0.0
+                    dd = 1.0
+                    rr = 0.0
+                else:
+                    rr = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
+                                        Fb_hi, a_st, h, hdot, F_old, inv_dt)
+                    dd = _sum_conductance(i, j, g1, g2)
+                    ll = -g1[i, j]
+                    uu = -g1[ip, j]
+                    if two_phase:
+                        dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot,
+                                                                inv_dt)
+                        cw = c1[i, j]
+                        ce = c1[ip, j]
+                        ll -= cw * dF[im, j] if cw > 0.0 else 0.0
+                        uu += ce * dF[ip, j] if ce < 0.0 else 0.0
+                        # a closing gap can make the storage slope negative; keep the line
+                        # diagonally dominant so the Newton step stays a contraction
+                        dmin = abs(ll) + abs(uu)
+                        dd = dd if dd >= dmin else dmin + 1e-30
+                # periodic elimination (tridiag.thomas_periodic): gamma = -d[0],
+                # alpha = lo[0], beta = up[n1-1]
+                if i == 0:
+                    g = -dd
+                    gam[j] = g
+                    alp[j] = ll
+                    b = 1.0 / (dd - g)
+                    cp[0, j] = uu * b
+                    x[0, j] = rr * b
+                    z[0, j] = g * b
+                else:
+                    if last:
+                        dd -= alp[j] * uu / gam[j]
+                    b = 1.0 / (dd - ll * cp[i - 1, j])
+                    cp[i, j] = uu * b
+                    x[i, j] = (rr - ll * x[i - 1, j]) * b
+                    z[i, j] = ((uu if last else 0.0) - ll * z[i - 1, j]) * b
+        for i in range(n1 - 2, -1, -1):
+            for j in range(c, n2, 2):
+                x[i, j] -= cp[i, j] * x[i + 1, j]
+                z[i, j] -= cp[i, j] * z[i + 1, j]
+        for j in range(c, n2, 2):
+            a = alp[j] / gam[j]
+            fac[j] = (x[0, j] + a * x[n1 - 1, j]) / (1.0 + z[0, j] + a * z[n1 - 1, j])
         for i in range(n1):
-            if fixed[i, j] < 0:
-                c = _apply_update(p, F, dF, i, j, omega * x[i], two_phase,
-                                  T, r0, alpha_b, p0, T0)
-                if c > big:
-                    big = c
-    lo = w2[0]
-    di = w2[1]
-    up = w2[2]
-    rhs = w2[3]
-    x = w2[4]
-    for i in range(n1):
-        nfree = 0
-        use_f = factored
-        if two_phase and use_f:
+            for j in range(c, n2, 2):
+                if fixed[i, j] < 0:
+                    d = _apply_update(p, F, dF, i, j, omega * (x[i, j] - fac[j] * z[i, j]),
+                                      two_phase, T, r0, alpha_b, p0, T0)
+                    if d > big:
+                        big = d
+    cp = Lj[0]
+    x = Lj[1]
+    for c in range(2):
+        for j in range(n2):
+            for i in range(c, n1, 2):
+                if fixed[i, j] >= 0:
+                    ll = 0.0
+                    uu = 0.0
+                    dd = 1.0
+                    rr = 0.0
+                else:
+                    rr = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
+                                        Fb_hi, a_st, h, hdot, F_old, inv_dt)
+                    dd = _sum_conductance(i, j, g1, g2)
+                    ll = -g2[i, j] if j > 0 else 0.0
+                    uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
+                    if two_phase:
+                        dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot,
+                                                                inv_dt)
+                        jm = j - 1 if j > 0 else 0
+                        jp = j + 1 if j < n2 - 1 else n2 - 1
+                        cs = c2[i, j]
+                        cn = c2[i, j + 1]
+                        ll -= cs * dF[i, jm] if (j > 0 and cs > 0.0) else 0.0
+                        uu += cn * dF[i, jp] if (j < n2 - 1 and cn < 0.0) else 0.0
+                        dmin = abs(ll) + abs(uu)
+                        dd = dd if dd >= dmin else dmin + 1e-30
+                if j == 0:
+                    b = 1.0 / dd
+                    cp[i, 0] = uu * b
+                    x[i, 0] = rr * b
+                else:
+                    b = 1.0 / (dd - ll * cp[i, j - 1])
+                    cp[i, j] = uu * b
+                    x[i, j] = (rr - ll * x[i, j - 1]) * b
+        for j in range(n2 - 2, -1, -1):
+            for i in range(c, n1, 2):
+                x[i, j] -= cp[i, j] * x[i, j + 1]
+        for i in range(c, n1, 2):
             for j in range(n2):
-                if dF[i, j] != 0.0:
-                    use_f = False
-                    break
-        for j in range(n2):
-            if fixed[i, j] >= 0:
-                lo[j] = 0.0
-                up[j] = 0.0
-                di[j] = 1.0
-                rhs[j] = 0.0
-                continue
-            nfree += 1
-            rhs[j] = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                                    a_st, h, hdot, F_old, inv_dt)
-            if use_f:
-                continue
-            dd = _sum_conductance(i, j, g1, g2)
-            ll = -g2[i, j] if j > 0 else 0.0
-            uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
-            if two_phase:
-                dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
-                if j > 0 and c2[i, j] > 0.0:
-                    ll -= c2[i, j] * dF[i, j - 1]
-                if j < n2 - 1 and c2[i, j + 1] < 0.0:
-                    uu += c2[i, j + 1] * dF[i, j + 1]
-                dmin = abs(ll) + abs(uu)
-                if dd < dmin:
-                    dd = dmin + 1e-30
-            lo[j] = ll
-            di[j] = dd
-            up[j] = uu
-        if nfree == 0:
-            continue
-        if use_f:
-            thomas_apply(n2, Lj[0, i], Lj[1, i], Lj[2, i], rhs, x)
-        else:
-            thomas(n2, lo, di, up, rhs, x, w2[5])
-        for j in range(n2):
-            if fixed[i, j] < 0:
-                c = _apply_update(p, F, dF, i, j, omega * x[j], two_phase,
-                                  T, r0, alpha_b, p0, T0)
-                if c > big:
-                    big = c
+                if fixed[i, j] < 0:
+                    d = _apply_update(p, F, dF, i, j, omega * x[i, j], two_phase,
+                                      T, r0, alpha_b, p0, T0)
+                    if d > big:
+                        big = d
     return big
 
 
 @jit
 def factor_lines(g1, g2, fixed, Li, Si, Lj, w1):
-    """Factor the full-film line matrices of sweep_lines once per solve.
+    """Factor the full-film line matrices of sweep_lines / sweep_linear once per solve.
 
-    Li (4, n2, n1): lo, cp, 1/beta, z of every periodic i-line, Si (n2, 2) its
-    Sherman-Morrison scalars; Lj (3, n1, n2): lo, cp, 1/beta of every j-line.
-    Supply cells are identity rows.
+    Li (4, n1, n2): lo, cp, 1/beta, z of the periodic i-line through every j (entry
+    [., i, j] belongs to cell (i, j)), Si (n2, 2) its Sherman-Morrison scalars
+    (see tridiag.periodic_factor); Lj (3, n1, n2): lo, cp, 1/beta of every j-line.
+    Supply cells are identity rows. All lines of one direction are eliminated in
+    lockstep (the inner loop runs across lines): each line's elimination is a chain of
+    dependent divisions (~27 cycles per row), independent lines overlap and vectorise.
+    w1 is unused (kept for the call signature).
     """
     n1, n2 = g1.shape
-    di = w1[1]
-    up = w1[2]
+    lo = Li[0]
+    cp = Li[1]
+    ib = Li[2]
+    z = Li[3]
+    # periodic i-lines: the Sherman-Morrison form of tridiag.periodic_factor, with
+    # gamma = -d[0], alpha = lo[0], beta = up[n1-1] of each line
     for j in range(n2):
-        lo = Li[0, j]
-        for i in range(n1):
-            ip = i + 1 if i < n1 - 1 else 0
-            if fixed[i, j] >= 0:
-                lo[i] = 0.0
-                di[i] = 1.0
-                up[i] = 0.0
-            else:
-                lo[i] = -g1[i, j]
-                di[i] = _sum_conductance(i, j, g1, g2)
-                up[i] = -g1[ip, j]
-        periodic_factor(n1, lo, di, up, Li[1, j], Li[2, j], Li[3, j], w1[5], Si[j])
-    for i in range(n1):
-        lo = Lj[0, i]
+        d0 = 1.0 if fixed[0, j] >= 0 else _sum_conductance(0, j, g1, g2)
+        l0 = 0.0 if fixed[0, j] >= 0 else -g1[0, j]
+        un = 0.0 if fixed[n1 - 1, j] >= 0 else -g1[0, j]
+        gamma = -d0
+        Si[j, 0] = l0 / gamma
+        lo[0, j] = l0
+        u0 = 0.0 if fixed[0, j] >= 0 else -g1[1, j]
+        ib[0, j] = 1.0 / (d0 - gamma)
+        cp[0, j] = u0 * ib[0, j]
+        z[0, j] = gamma * ib[0, j]
+        # the last row's modified diagonal, kept in Si[j, 1] until the sweep reaches it
+        Si[j, 1] = l0 * un / gamma
+    for i in range(1, n1):
+        ip = i + 1 if i < n1 - 1 else 0
+        last = i == n1 - 1
         for j in range(n2):
-            if fixed[i, j] >= 0:
-                lo[j] = 0.0
-                di[j] = 1.0
-                up[j] = 0.0
-            else:
-                lo[j] = -g2[i, j] if j > 0 else 0.0
-                di[j] = _sum_conductance(i, j, g1, g2)
-                up[j] = -g2[i, j + 1] if j < n2 - 1 else 0.0
-        thomas_factor(n2, lo, di, up, Lj[1, i], Lj[2, i])
+            fx = fixed[i, j] >= 0
+            dd = 1.0 if fx else _sum_conductance(i, j, g1, g2)
+            ll = 0.0 if fx else -g1[i, j]
+            uu = 0.0 if fx else -g1[ip, j]
+            if last:
+                dd -= Si[j, 1]
+            lo[i, j] = ll
+            b = 1.0 / (dd - ll * cp[i - 1, j])
+            ib[i, j] = b
+            cp[i, j] = uu * b
+            # z = T^-1 (gamma e_0 + beta e_(n1-1)), forward part
+            z[i, j] = ((uu if last else 0.0) - ll * z[i - 1, j]) * b
+    for i in range(n1 - 2, -1, -1):
+        for j in range(n2):
+            z[i, j] -= cp[i, j] * z[i + 1, j]
+    for j in range(n2):
+        Si[j, 1] = 1.0 / (1.0 + z[0, j] + Si[j, 0] * z[n1 - 1, j])
+    # j-lines, eliminated in lockstep across i
+    lo = Lj[0]
+    cp = Lj[1]
+    ib = Lj[2]
+    for j in range(n2):
+        for i in range(n1):
+            fx = fixed[i, j] >= 0
+            dd = 1.0 if fx else _sum_conductance(i, j, g1, g2)
+            ll = 0.0 if (fx or j == 0) else -g2[i, j]
+            uu = 0.0 if (fx or j == n2 - 1) else -g2[i, j + 1]
+            lo[i, j] = ll
+            b = 1.0 / (dd - ll * (cp[i, j - 1] if j > 0 else 0.0))
+            ib[i, j] = b
+            cp[i, j] = uu * b
 
 
 @jit
@@ -350,50 +386,70 @@ def linear_residual_field(p, b, g1, g2, fixed, R):
 
 
 @jit
-def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w1, w2):
-    """One factored line-Gauss-Seidel sweep of A p = b (i-lines, then j-lines).
+def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
+    """One factored zebra line-Gauss-Seidel sweep of A p = b; returns the largest |dp| (Pa).
 
+    i-lines (along the periodic index) of even j, then of odd j; then j-lines of even i,
+    then of odd i. Lines of one colour couple only to lines of the other colour, so they
+    are independent: they are solved in lockstep (inner loops across lines), which hides
+    the latency of the Thomas recurrences (one line alone runs at ~20 cycles per row).
     Each line is solved for the new pressures directly, the couplings to the other lines
-    moved to the right-hand side; only p, b, the coupling conductances and the factors are
-    read, which keeps the strided i-line pass in cache. Returns the largest |dp| (Pa).
+    moved to the right-hand side. w2: (8, n2), S: (n1, n2) scratch. With an odd number of lines
+    around the circumference lines 0 and n1-1 share a colour (a Jacobi pair at the seam).
     """
     n1, n2 = p.shape
     big = 0.0
-    rhs = w1[3]
-    x = w1[4]
-    for j in range(n2):
+    lo = Li[0]
+    cp = Li[1]
+    ib = Li[2]
+    z = Li[3]
+    fac = w2[0]
+    for c in range(2):
+        # the i-lines run along the outer index: all lanes j (both colours) are eliminated,
+        # contiguous and vectorisable, and only colour c is applied (measured ~15 % faster
+        # than eliminating the lanes of one colour alone)
         for i in range(n1):
-            if fixed[i, j] >= 0:
-                rhs[i] = p[i, j]
-                continue
-            r = b[i, j]
-            if j > 0:
-                r += g2[i, j] * p[i, j - 1]
-            if j < n2 - 1:
-                r += g2[i, j + 1] * p[i, j + 1]
-            rhs[i] = r
-        periodic_apply(n1, Li[0, j], Li[1, j], Li[2, j], Li[3, j], Si[j], rhs, x)
+            for j in range(n2):
+                jm = j - 1 if j > 0 else 0
+                jp = j + 1 if j < n2 - 1 else n2 - 1
+                r = (b[i, j] + (g2[i, j] * p[i, jm] if j > 0 else 0.0)
+                     + (g2[i, j + 1] * p[i, jp] if j < n2 - 1 else 0.0))
+                S[i, j] = p[i, j] if fixed[i, j] >= 0 else r
+        for j in range(n2):
+            S[0, j] = S[0, j] * ib[0, j]
+        for i in range(1, n1):
+            for j in range(n2):
+                S[i, j] = (S[i, j] - lo[i, j] * S[i - 1, j]) * ib[i, j]
+        for i in range(n1 - 2, -1, -1):
+            for j in range(n2):
+                S[i, j] -= cp[i, j] * S[i + 1, j]
+        for j in range(n2):
+            fac[j] = (S[0, j] + Si[j, 0] * S[n1 - 1, j]) * Si[j, 1]   # Sherman-Morrison
         for i in range(n1):
-            if fixed[i, j] < 0:
-                d = omega * (x[i] - p[i, j])
+            for j in range(c, n2, 2):
+                x = S[i, j] - fac[j] * z[i, j]
+                d = 0.0 if fixed[i, j] >= 0 else omega * (x - p[i, j])
                 p[i, j] += d
                 d = abs(d)
                 if d > big:
                     big = d
-    rhs = w2[3]
-    x = w2[4]
-    for i in range(n1):
-        im = i - 1 if i > 0 else n1 - 1
-        ip = i + 1 if i < n1 - 1 else 0
+    lo = Lj[0]
+    cp = Lj[1]
+    ib = Lj[2]
+    for c in range(2):
         for j in range(n2):
-            if fixed[i, j] >= 0:
-                rhs[j] = p[i, j]
-            else:
-                rhs[j] = b[i, j] + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
-        thomas_apply(n2, Lj[0, i], Lj[1, i], Lj[2, i], rhs, x)
-        for j in range(n2):
-            if fixed[i, j] < 0:
-                d = omega * (x[j] - p[i, j])
+            for i in range(c, n1, 2):
+                im = i - 1 if i > 0 else n1 - 1
+                ip = i + 1 if i < n1 - 1 else 0
+                r = b[i, j] + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
+                r = p[i, j] if fixed[i, j] >= 0 else r
+                S[i, j] = (r - lo[i, j] * S[i, j - 1]) * ib[i, j] if j > 0 else r * ib[i, 0]
+        for j in range(n2 - 2, -1, -1):
+            for i in range(c, n1, 2):
+                S[i, j] -= cp[i, j] * S[i, j + 1]
+        for i in range(c, n1, 2):
+            for j in range(n2):
+                d = 0.0 if fixed[i, j] >= 0 else omega * (S[i, j] - p[i, j])
                 p[i, j] += d
                 d = abs(d)
                 if d > big:
