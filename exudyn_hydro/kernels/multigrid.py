@@ -89,7 +89,7 @@ def _factor_level(lv, m1, m2, off, A, wl):
 
     Rows 9-11: cp, 1/beta, z of the periodic i-lines and rows 13-14: cp, 1/beta of the
     j-lines, all stored like the cells; row 12: the Sherman-Morrison scalars of i-line j
-    at off[lv] + 2 j (tridiag.periodic_factor). The lines of one direction are
+    at off[lv] + 2 j (periodic Thomas, Sherman-Morrison). The lines of one direction are
     eliminated in lockstep, the inner loop across lines (see reynolds.factor_lines).
     wl is unused (kept for the call signature).
     """

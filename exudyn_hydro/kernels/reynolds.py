@@ -176,7 +176,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
                         # diagonally dominant so the Newton step stays a contraction
                         dmin = abs(ll) + abs(uu)
                         dd = dd if dd >= dmin else dmin + 1e-30
-                # periodic elimination (tridiag.thomas_periodic): gamma = -d[0],
+                # periodic Thomas elimination (Sherman-Morrison): gamma = -d[0],
                 # alpha = lo[0], beta = up[n1-1]
                 if i == 0:
                     g = -dd
@@ -261,7 +261,7 @@ def factor_lines(g1, g2, fixed, Li, Si, Lj, w1):
 
     Li (4, n1, n2): lo, cp, 1/beta, z of the periodic i-line through every j (entry
     [., i, j] belongs to cell (i, j)), Si (n2, 2) its Sherman-Morrison scalars
-    (see tridiag.periodic_factor); Lj (3, n1, n2): lo, cp, 1/beta of every j-line.
+    (periodic Thomas by Sherman-Morrison); Lj (3, n1, n2): lo, cp, 1/beta of every j-line.
     Supply cells are identity rows. All lines of one direction are eliminated in
     lockstep (the inner loop runs across lines): each line's elimination is a chain of
     dependent divisions (~27 cycles per row), independent lines overlap and vectorise.
@@ -272,7 +272,7 @@ def factor_lines(g1, g2, fixed, Li, Si, Lj, w1):
     cp = Li[1]
     ib = Li[2]
     z = Li[3]
-    # periodic i-lines: the Sherman-Morrison form of tridiag.periodic_factor, with
+    # periodic i-lines: Thomas elimination in the Sherman-Morrison form, with
     # gamma = -d[0], alpha = lo[0], beta = up[n1-1] of each line
     for j in range(n2):
         d0 = 1.0 if fixed[0, j] >= 0 else _sum_conductance(0, j, g1, g2)
