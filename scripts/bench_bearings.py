@@ -111,7 +111,7 @@ def build_sfr(grid, omega=3000.0):
 
 def run_case(build, grid, steps, step_size, warmup, newton=None):
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
-    from exudyn_hydro.runup import default_absolute_tolerance
+    from exudyn_hydro.runup import default_absolute_tolerance, RunUpSettings
     SC, mbs, it, bs = build(grid)
     model = it["model"]
     stamps, snap = [], {}
@@ -130,7 +130,9 @@ def run_case(build, grid, steps, step_size, warmup, newton=None):
     AddStepFunction(mbs, postStep=post)
     mbs.Assemble()
     newton = dict(newton or {})
+    # the run-up driver's settings: absolute tolerance 1e-5 x weight, rho_inf 0.6
     newton.setdefault("absoluteTolerance", default_absolute_tolerance(mbs, model))
+    newton.setdefault("spectralRadius", RunUpSettings().spectralRadius)
     s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **newton)
     ok = SolveRotor(mbs, s)
     end = counters()
@@ -147,7 +149,8 @@ def run_case(build, grid, steps, step_size, warmup, newton=None):
             "force_calls_per_step": (end["force"] - snap["force"]) / n,
             "jacobian_calls": end["jac"] - snap["jac"],
             "jacobians_per_step": (end["jac"] - snap["jac"]) / n, "steps": n,
-            "films": n_films, "absolute_tolerance": newton["absoluteTolerance"]}
+            "films": n_films, "absolute_tolerance": newton["absoluteTolerance"],
+            "spectral_radius": newton["spectralRadius"]}
 
 
 def main():

@@ -321,8 +321,18 @@ def test_bad_input_raises_before_the_run():
         eh.JournalGeometry(radius=0.01, length=0.01, clearance=0.0)
     with pytest.raises(ValueError, match="contactStiffness"):
         CreateJournalBearing(mbs, it, 0, journal_film(), contactStiffness=-1.0)
+    for tol in (0.0, 1.0, -1e-7, "1e-7"):
+        with pytest.raises(ValueError, match="filmTolerance"):
+            CreateJournalBearing(mbs, it, 0, journal_film(), filmTolerance=tol)
     f = journal_film()
+    assert f.tolerance == 1e-9                      # the film's own default
     CreateJournalBearing(mbs, it, 0, f)
+    assert f.tolerance == 1e-7                      # the element's online tolerance
+    g = journal_film()
+    CreateJournalBearing(mbs, it, 0, g, name="own", filmTolerance=None)
+    assert g.tolerance == 1e-9
+    with pytest.raises(ValueError, match="tolerance"):
+        g.tolerance = 2.0
     with pytest.raises(ValueError, match="already belongs"):
         CreateJournalBearing(mbs, it, 0, f)
     with pytest.raises(ValueError, match="DoubleActingThrustBearing"):

@@ -50,7 +50,28 @@ CONTACT_ONSET = 2.0
 #: line contact that keeps the penalty resolvable by the implicit step.
 CONTACT_STIFFNESS_PER_LENGTH = 2e9
 
+#: Film tolerance while a film runs inside a bearing element (the films' own default,
+#: constants.TOL_DEFAULT = 1e-9, serves the closed-form tests). Measured on
+#: scripts/bench_bearings.py's cases, 400 steps against a 1e-10 / full-Newton reference:
+#: the trajectory error stays 6.6e-10 m (rings) and 2.2e-10 m (Jeffcott) from 1e-9 to 1e-6
+#: (the Newton tolerance dominates it), film solves per step unchanged, film time -44 %
+#: (rings) and -20 % (Jeffcott) at 1e-7. 1e-7 keeps the solver noise 100 times below the
+#: Jacobian's finite-difference step (1e-5 of the clearance).
+ONLINE_FILM_TOLERANCE = 1e-7
+
 _REG = "exudyn_hydro"
+
+
+def apply_film_tolerance(films, tolerance):
+    """Set the tolerance of every film of an element (None: keep the films' own)."""
+    if tolerance is None:
+        return
+    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) \
+            or not (0.0 < tolerance < 1.0):
+        raise ValueError(f"filmTolerance must be None or a number in (0, 1), got "
+                         f"{tolerance!r}")
+    for f in films:
+        f.tolerance = tolerance
 
 
 def registry(mbs):

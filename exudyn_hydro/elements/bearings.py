@@ -46,7 +46,8 @@ from ..films.supply import CircumferentialGroove
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import RotorModel, AddStepFunction, _check_station
 from ._coupling import (JournalCoupling, ThrustCoupling, CONTACT_STIFFNESS_PER_LENGTH,
-                        registry, set_supply_pressure)
+                        ONLINE_FILM_TOLERANCE, apply_film_tolerance, registry,
+                        set_supply_pressure)
 
 __all__ = ["CreateJournalBearing", "CreateSemiFloatingRingBearing",
            "CreateFullFloatingRingBearing", "CreateThrustBearing", "CreateBearingBody",
@@ -71,6 +72,10 @@ def _positive(name, v, unit):
             or not math.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be a finite number > 0 ({unit}), got {v!r}")
     return float(v)
+
+
+def _check_tolerance(tol):
+    apply_film_tolerance((), tol)       # validates only
 
 
 def _claim_film(mbs, film, what):
@@ -102,7 +107,8 @@ def _station_matrix(axial_offset):
                      [0.0, 0.0, 0.0, 1.0]])
 
 
-def _register(mbs, model, element, couplings):
+def _register(mbs, model, element, couplings, film_tolerance):
+    apply_film_tolerance([f for c in couplings for f in c.films()], film_tolerance)
     for c in couplings:
         model.add_force(c.force, c.jacobian)
         AddStepFunction(mbs, postStep=c.post_step)
@@ -227,7 +233,7 @@ def CreateBearingBody(mbs, rotorItems, mass, inertia, polarInertia=None,
 
 # ----------------------------------------------------------------------------- journal
 def CreateJournalBearing(mbs, rotorItems, station, film, housing=None, contactStiffness=None,
-                         axialOffset=0.0, name="brg"):
+                         axialOffset=0.0, name="brg", filmTolerance=ONLINE_FILM_TOLERANCE):
     """Journal film between rotor station ``station`` (the journal) and its housing.
 
     Parameters
@@ -248,6 +254,10 @@ def CreateJournalBearing(mbs, rotorItems, station, film, housing=None, contactSt
         Solid-contact stiffness (N/m) once the journal axis leaves the clearance circle at
         a film edge (C1-smooth penalty); None: 2e9 N/m per m of film length; 0: none.
     name : str
+    filmTolerance : float or None
+        Tolerance of the film solves while the film runs in this element (-); default
+        ``ONLINE_FILM_TOLERANCE`` = 1e-7 (elements/_coupling.py: the measurements behind
+        it); None keeps the film's own.
 
     Returns
     -------
@@ -256,6 +266,7 @@ def CreateJournalBearing(mbs, rotorItems, station, film, housing=None, contactSt
     """
     model = _model_of(mbs, rotorItems)
     _check_station(station, model.rotor)
+    _check_tolerance(filmTolerance)
     if not (isinstance(axialOffset, (int, float)) and math.isfinite(axialOffset)):
         raise ValueError(f"axialOffset must be a finite length (m), got {axialOffset!r}")
     k_c = _contact_stiffness(contactStiffness, film) if isinstance(film, JournalFilm) else 0
@@ -280,7 +291,7 @@ def CreateJournalBearing(mbs, rotorItems, station, film, housing=None, contactSt
     c = JournalCoupling(model, film, name, dofs, A, journal_spin="rotor", bore_spin=bore_spin,
                         contact_stiffness=k_c)
     el = JournalBearing(name, c)
-    _register(mbs, model, el, (c,))
+    _register(mbs, model, el, (c,), filmTolerance)
     return {"object": model.object, "station": station, "dofs": dofs, "film": film,
             "bearing": el}
 
@@ -293,9 +304,10 @@ def _groove_pressure(film):
 
 def _ring_bearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass, ringInertia,
                   ringPolarInertia, supplyPressure, contactStiffness, initialRingPosition,
-                  name):
+                  name, filmTolerance):
     model = _model_of(mbs, rotorItems)
     _check_station(station, model.rotor)
+    _check_tolerance(filmTolerance)
     m = _positive("ringMass", ringMass, "kg")
     Id = _positive("ringInertia", ringInertia, "kg m^2")
     full = ringPolarInertia is not None
@@ -350,7 +362,7 @@ def _ring_bearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass, ring
                             journal_spin=4 if full else None, bore_spin=None,
                             contact_stiffness=k_c)
     el = RingBearing(name, inner, outer, node, rd, full)
-    _register(mbs, model, el, (inner, outer))
+    _register(mbs, model, el, (inner, outer), filmTolerance)
     ring = {"node": node, "dofs": rd, "markers": markers, "spin": full, "model": model}
     return {"object": model.object, "station": station, "ring": ring, "innerFilm": innerFilm,
             "outerFilm": outerFilm, "supplyPressure": p_sup, "bearing": el}
@@ -358,7 +370,8 @@ def _ring_bearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass, ring
 
 def CreateSemiFloatingRingBearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass,
                                   ringInertia, supplyPressure=None, contactStiffness=None,
-                                  initialRingPosition=None, name="sfr"):
+                                  initialRingPosition=None, name="sfr",
+                                  filmTolerance=ONLINE_FILM_TOLERANCE):
     """Semi-floating ring bearing (paper Figure 2): a bushing with radial and tilt motion,
     its rotation about the axis prevented, between two films.
 
@@ -389,6 +402,8 @@ def CreateSemiFloatingRingBearing(mbs, rotorItems, station, innerFilm, outerFilm
         As in ``CreateJournalBearing`` (N/m), for both films.
     initialRingPosition : (x, y) or None
         Initial bushing centre (m), e.g. resting low in the housing for a static solve.
+    filmTolerance : float or None
+        As in ``CreateJournalBearing``, for both films.
 
     Returns
     -------
@@ -397,13 +412,13 @@ def CreateSemiFloatingRingBearing(mbs, rotorItems, station, innerFilm, outerFilm
     """
     return _ring_bearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass,
                          ringInertia, None, supplyPressure, contactStiffness,
-                         initialRingPosition, name)
+                         initialRingPosition, name, filmTolerance)
 
 
 def CreateFullFloatingRingBearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass,
                                   ringInertia, ringPolarInertia, supplyPressure=None,
                                   contactStiffness=None, initialRingPosition=None,
-                                  name="ffr"):
+                                  name="ffr", filmTolerance=ONLINE_FILM_TOLERANCE):
     """Full-floating ring bearing: as ``CreateSemiFloatingRingBearing``, with the ring free
     to spin.
 
@@ -415,23 +430,26 @@ def CreateFullFloatingRingBearing(mbs, rotorItems, station, innerFilm, outerFilm
     """
     return _ring_bearing(mbs, rotorItems, station, innerFilm, outerFilm, ringMass,
                          ringInertia, ringPolarInertia, supplyPressure, contactStiffness,
-                         initialRingPosition, name)
+                         initialRingPosition, name, filmTolerance)
 
 
 # ----------------------------------------------------------------------------- thrust
-def CreateThrustBearing(mbs, rotorItems, station, bearing, name="thr"):
+def CreateThrustBearing(mbs, rotorItems, station, bearing, name="thr",
+                        filmTolerance=ONLINE_FILM_TOLERANCE):
     """Double-acting thrust bearing between the runner at ``station`` and ground.
 
     The runner moves with the station's axial displacement uz (m) and tilts phi_x, phi_y
     (rad), spinning at Omega(t); the films' net axial force (N) and tilting moments (N m)
     act on the station's uz, phi_x, phi_y (the housing is ground). The friction torque is
     reported in ``outputs()`` (the speed is prescribed). Jacobian by local finite
-    differences in (uz, phi_x, phi_y) and their rates.
+    differences in (uz, phi_x, phi_y) and their rates. ``filmTolerance``: as in
+    ``CreateJournalBearing``, for both films.
 
     Returns dict with ``object``, ``station``, ``dofs``, ``bearing`` (ThrustBearing).
     """
     model = _model_of(mbs, rotorItems)
     _check_station(station, model.rotor)
+    _check_tolerance(filmTolerance)
     if not isinstance(bearing, DoubleActingThrustBearing):
         raise ValueError(f"bearing must be a DoubleActingThrustBearing, got "
                          f"{type(bearing).__name__}")
@@ -444,5 +462,5 @@ def CreateThrustBearing(mbs, rotorItems, station, bearing, name="thr"):
     dofs = np.array([b + _UZ, b + _PX, b + _PY])
     c = ThrustCoupling(model, bearing, name, dofs)
     el = ThrustBearing(name, c)
-    _register(mbs, model, el, (c,))
+    _register(mbs, model, el, (c,), filmTolerance)
     return {"object": model.object, "station": station, "dofs": dofs, "bearing": el}

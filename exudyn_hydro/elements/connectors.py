@@ -44,7 +44,8 @@ from exudyn.itemInterface import (ObjectConnectorRigidBodySpringDamper,
 from ..films.journal import JournalFilm
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import AddStepFunction
-from ._coupling import Coupling, edge_contact, registry, CONTACT_SMOOTHING
+from ._coupling import (Coupling, edge_contact, registry, CONTACT_SMOOTHING,
+                        ONLINE_FILM_TOLERANCE, apply_film_tolerance)
 from .bearings import _contact_stiffness
 
 __all__ = ["CreateJournalBearingConnector", "CreateThrustBearingConnector",
@@ -303,7 +304,8 @@ def _claim(mbs, films):
 
 
 def CreateJournalBearingConnector(mbs, markerNumbers, film, contactStiffness=None,
-                                  frictionTorque=True, name=None, show=False):
+                                  frictionTorque=True, name=None, show=False,
+                                  filmTolerance=ONLINE_FILM_TOLERANCE):
     """Journal film between two rigid-body markers of ordinary Exudyn bodies.
 
     Parameters
@@ -325,6 +327,9 @@ def CreateJournalBearingConnector(mbs, markerNumbers, film, contactStiffness=Non
         Exudyn name of the connector (unique); None: ``journalBearing<k>``.
     show : bool
         Draw the connector in Exudyn's renderer.
+    filmTolerance : float or None
+        As in ``CreateJournalBearing``: the film's tolerance in this element (default 1e-7;
+        None keeps the film's own).
 
     Returns
     -------
@@ -336,13 +341,15 @@ def CreateJournalBearingConnector(mbs, markerNumbers, film, contactStiffness=Non
     markers = _markers(mbs, markerNumbers)
     k_c = _contact_stiffness(contactStiffness, film)
     name = _default_name(mbs, name, "journalBearing")
+    apply_film_tolerance((), filmTolerance)
     _claim(mbs, (film,))
+    apply_film_tolerance((film,), filmTolerance)
     c = JournalConnectorCoupling(mbs, film, name, k_c, frictionTorque)
     return _add_connector(mbs, markers, c, name, show)
 
 
 def CreateThrustBearingConnector(mbs, markerNumbers, bearing, frictionTorque=True,
-                                 name=None, show=False):
+                                 name=None, show=False, filmTolerance=ONLINE_FILM_TOLERANCE):
     """Double-acting thrust bearing between a housing marker and a runner marker.
 
     ``markerNumbers`` = [housing marker, runner marker]: rigid-body markers at the runner's
@@ -358,6 +365,8 @@ def CreateThrustBearingConnector(mbs, markerNumbers, bearing, frictionTorque=Tru
                          f"{type(bearing).__name__}")
     markers = _markers(mbs, markerNumbers)
     name = _default_name(mbs, name, "thrustBearing")
+    apply_film_tolerance((), filmTolerance)
     _claim(mbs, (bearing.compressor, bearing.turbine))
+    apply_film_tolerance((bearing.compressor, bearing.turbine), filmTolerance)
     c = ThrustConnectorCoupling(mbs, bearing, name, frictionTorque)
     return _add_connector(mbs, markers, c, name, show)

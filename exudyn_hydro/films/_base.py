@@ -95,6 +95,18 @@ class FilmHistory:
                 e = 0.0
         self._ext[0] = e
 
+    @property
+    def tolerance(self):
+        """Relative tolerance of the solve on the pressure update (-)."""
+        return float(self._prm[11])
+
+    @tolerance.setter
+    def tolerance(self, tol):
+        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating)) \
+                or not (0.0 < tol < 1.0):
+            raise ValueError(f"tolerance must be a number in (0, 1), got {tol!r}")
+        self._prm[11] = float(tol)
+
     def commit(self):
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
