@@ -69,3 +69,19 @@ def test_non_convergence_raises_with_residual():
                        on_fail="flag")
     r = f.solve(ex=5e-6, omega_journal=500.0)
     assert not r.converged and np.all(np.isfinite(r.force))
+
+
+def test_two_phase_restarts_a_stalled_solve_with_less_relaxation():
+    """A two-phase relaxation that does not converge (1.9: the line-Newton steps overshoot
+    at the saturation kink) is detected and the solve restarts from the same warm start
+    with half the relaxation (kernels/film_solve.py): same answer, more iterations."""
+    lub = eh.Lubricant.isoviscous(0.01, 850.0, alpha_b=0.085, r0=0.01, p0=1e5, T0=353.15)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=20e-6)
+    ref = eh.JournalFilm(geo, lub, n_circ=64, n_axial=16, cavitation="two-phase")
+    r0 = ref.solve(ex=12e-6, ey=-6e-6, omega_journal=2000.0)
+    bad = eh.JournalFilm(geo, lub, n_circ=64, n_axial=16, cavitation="two-phase")
+    bad._prm[9] = 1.9               # the two-phase relaxation (constants.OMEGA_TWO_PHASE)
+    r1 = bad.solve(ex=12e-6, ey=-6e-6, omega_journal=2000.0)
+    assert r1.iterations > r0.iterations + 100
+    np.testing.assert_allclose(r1.force, r0.force, rtol=1e-7)
+    assert r1.fraction_min == pytest.approx(r0.fraction_min, abs=1e-7)

@@ -18,6 +18,16 @@ from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, r
 from .complementarity import solve_complementarity
 from .multigrid import build_coarse, apply_coarse
 
+#: Iterations after which a two-phase solve that has not converged is restarted with half
+#: the relaxation (warm solves take 5-10, cold starts of large films a few hundred); the
+#: last attempt may use all of max_iter.
+TWO_PHASE_STALL = 1000
+#: Iterations without the best update halving after which a two-phase solve counts as
+#: stalled (a converging solve halves it every few iterations).
+TWO_PHASE_NO_PROGRESS = 100
+#: Restarts with the relaxation halved each time before a two-phase solve gives up.
+TWO_PHASE_RETRIES = 3
+
 
 @jit
 def _filled_set_changed(F, snap):
@@ -60,6 +70,9 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     it = 0
     rel = 1.0
     floor = 1.0
+    best = 1e300
+    mark = 1e300       # best update at the last halving of it
+    it_mark = 0
     while it < max_iter:
         it += 1
         if two_phase:
@@ -84,10 +97,38 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         rel = d / pressure_span(p, floor)
         if rel < tol:
             break
+        if two_phase:
+            # a diverging or stalled two-phase iteration: stop early, the caller retries
+            # from the warm start with a smaller relaxation (solve_film)
+            best = rel if rel < best else best
+            if best < 0.5 * mark:
+                mark = best
+                it_mark = it
+            if not rel == rel or (it >= 20 and rel > 1e3 * best) \
+                    or it - it_mark > TWO_PHASE_NO_PROGRESS:
+                break
     stats[0] = it
     stats[1] = rel
     stats[2] = 0.0   # filled in with the mass balance (reynolds.mass_flows)
     stats[3] = 1.0 if rel < tol else 0.0
+
+
+@jit
+def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, two_phase):
+    """Trial field from the accepted one: p = p_acc + e (p_acc - p_prev), supply cells at
+    their pressure, F = F_acc (two-phase: a negative extrapolated pressure is replaced by
+    half the accepted one)."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                p[i, j] = pfix[i, j]
+            else:
+                p[i, j] = p_acc[i, j] + e * (p_acc[i, j] - p_prev[i, j])
+                if p[i, j] < 0.0 and two_phase:
+                    p[i, j] = 0.5 * p_acc[i, j]
+            F[i, j] = F_acc[i, j]
+            dF[i, j] = 0.0
 
 
 @jit
@@ -99,7 +140,11 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     The trial field starts from the accepted one, extrapolated linearly in time for the
     smooth models when ext[0] = dt / dt_previous > 0:  p = p_acc + ext (p_acc - p_prev),
     p_prev being the field accepted one step earlier. It depends on the accepted history
-    and dt only, so every trial of one time step still starts from the same field.
+    and dt only, so every trial of one time step still starts from the same field. A
+    two-phase solve that diverges (the update grows 1000-fold over its best) or stalls
+    (no halving of the best update in TWO_PHASE_NO_PROGRESS iterations, or more than
+    TWO_PHASE_STALL in all) restarts from that same field with half the relaxation,
+    up to TWO_PHASE_RETRIES times: the result stays a function of the state alone.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
@@ -118,25 +163,31 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         if not open_hi:
             g2[i, n2] = 0.0
             c2[i, n2] = 0.0
-        for j in range(n2):
-            if fixed[i, j] >= 0:
-                p[i, j] = pfix[i, j]
-            else:
-                p[i, j] = p_acc[i, j] + e * (p_acc[i, j] - p_prev[i, j])
-                if p[i, j] < 0.0 and model == MODEL_TWO_PHASE:
-                    p[i, j] = 0.5 * p_acc[i, j]
-            F[i, j] = F_acc[i, j]
-            dF[i, j] = 0.0
+    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, model == MODEL_TWO_PHASE)
     inv_dt = prm[13]
     tol = prm[11]
     max_iter = int(prm[12])
     Fb_lo = prm[14]
     Fb_hi = prm[15]
     if model == MODEL_TWO_PHASE:
-        update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
-        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                     F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6], prm[9],
-                     tol, max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
+        omega = prm[9]
+        total = 0.0
+        for attempt in range(TWO_PHASE_RETRIES + 1):
+            if attempt > 0:       # restart from the same warm start, relaxation halved
+                omega *= 0.5
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, True)
+            update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
+            lim = max_iter
+            if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
+                lim = TWO_PHASE_STALL
+            solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                         hdot, F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6],
+                         omega, tol, lim, w1, w2, stats, m1, m2, off, first, ratio, A,
+                         wl, wm, Li, Si, Lj, R, bsrc)
+            total += stats[0]
+            if stats[3] == 1.0:
+                break
+        stats[0] = total
     elif model == MODEL_REYNOLDS or model == MODEL_JFO:
         solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
                               hdot, F_acc, inv_dt, fixed, mask, prm[2], model == MODEL_JFO,
