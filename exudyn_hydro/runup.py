@@ -57,7 +57,6 @@ return, with an object under ``'bearing'``) or directly as objects; an object co
 """
 from __future__ import annotations
 
-import io
 import math
 import os
 import sys
@@ -912,7 +911,6 @@ class RunUp:
                 raise RunUpError("static equilibrium failed" + (f" in film '{film}'" if film
                                                                  else "") + f": {why}",
                                  time=0.0, film=film, reason=why) from e
-            nodes = self._all_nodes()
             sizes = [len(x) for x in self._node_q(exu.ConfigurationType.Initial)]
             split = np.cumsum(sizes)[:-1]
             self._set_nodes(np.split(q_all, split), np.split(v_all, split))
@@ -984,7 +982,6 @@ class RunUp:
             return None
         ratio, p, co = best
         shift = -(1.0 - lift / ratio) * p
-        n_st = self.model.rotor.n_nodes
         for i, x in enumerate(q):
             x[0:2] += shift
         self.static_info["lift"] = [float(shift[0]), float(shift[1])]

@@ -49,7 +49,6 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
 import exudyn as exu
 
 import exudyn_hydro as eh

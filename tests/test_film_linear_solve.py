@@ -5,7 +5,6 @@ multigrid correction: whatever the iteration does, the converged field must be t
 solution of A p = b assembled from the film's own face coefficients -- also with an odd
 number of cells around the circumference (zebra seam), a sealed edge and supply cells.
 """
-import math
 
 import numpy as np
 import pytest

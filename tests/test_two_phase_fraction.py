@@ -1,5 +1,4 @@
 """Two-phase lubricant fraction F(p, T) of paper eq. (20), including the cap at 1."""
-import math
 
 import numpy as np
 import pytest

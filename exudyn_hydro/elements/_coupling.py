@@ -221,7 +221,44 @@ class Coupling:
         return ()
 
 
-class JournalCoupling(Coupling):
+class JournalFilmLoads:
+    """The journal film's part of a coupling: kinematics vector, film and contact loads.
+
+    Shared by the rotor coupling below and the connector coupling of ``connectors.py``.
+    """
+
+    def _setup_film(self, film, contact_stiffness):
+        self.film = film
+        g = film.geometry
+        self.clearance = g.clearance
+        self.half_length = 0.5 * g.length
+        self.contact_stiffness = float(contact_stiffness)
+        self.contact_delta = CONTACT_SMOOTHING * g.clearance
+        self._kin = np.zeros(11)
+        self._kin_base = np.zeros(11)
+        self._frel = np.zeros(6)
+
+    def films(self):
+        return (self.film,)
+
+    def _commit_films(self):
+        self.film.commit()
+
+    def _solve(self, dt):
+        return self.film.solve_kin(self._kin, dt)
+
+    def _film_loads(self, t, dt):
+        """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb)."""
+        out = self._timed_solve(t, dt)
+        fr = self._frel
+        fr[:] = out[0:6]
+        if self.contact_stiffness > 0.0:
+            edge_contact(self._kin, fr, self.clearance, self.half_length,
+                         self.contact_stiffness, self.contact_delta)
+        return fr
+
+
+class JournalCoupling(JournalFilmLoads, Coupling):
     """A JournalFilm between local coordinate sets; see the module docstring.
 
     Parameters
@@ -245,7 +282,7 @@ class JournalCoupling(Coupling):
     def __init__(self, model, film, name, dofs, A, journal_spin="rotor", bore_spin=None,
                  contact_stiffness=0.0):
         super().__init__(model, name, dofs)
-        self.film = film
+        self._setup_film(film, contact_stiffness)
         self.A = np.ascontiguousarray(A, dtype=float)
         n = self.n_local
         self.journal_spin = journal_spin
@@ -258,26 +295,9 @@ class JournalCoupling(Coupling):
             self.B[self._sj, 4] = 1.0
         if self._sb >= 0:
             self.B[self._sb, 5] = 1.0
-        g = film.geometry
-        self.clearance = g.clearance
-        self.half_length = 0.5 * g.length
-        self.contact_stiffness = float(contact_stiffness)
-        self.contact_delta = CONTACT_SMOOTHING * g.clearance
-        self._kin = np.zeros(11)
-        self._kin_base = np.zeros(11)
-        self._frel = np.zeros(6)
         self._f_base = np.zeros(6)
         self._ql = np.zeros(n)
         self._vl = np.zeros(n)
-
-    def films(self):
-        return (self.film,)
-
-    def _commit_films(self):
-        self.film.commit()
-
-    def _solve(self, dt):
-        return self.film.solve_kin(self._kin, dt)
 
     def _set_kin(self, t, q, q_t):
         ql, vl, kin = self._ql, self._vl, self._kin
@@ -298,14 +318,7 @@ class JournalCoupling(Coupling):
             kin[9] = kin[10] = 0.0
 
     def _loads(self, t, dt):
-        """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb)."""
-        out = self._timed_solve(t, dt)
-        fr = self._frel
-        fr[:] = out[0:6]
-        if self.contact_stiffness > 0.0:
-            edge_contact(self._kin, fr, self.clearance, self.half_length,
-                         self.contact_stiffness, self.contact_delta)
-        return fr
+        return self._film_loads(t, dt)
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)

@@ -44,8 +44,8 @@ from exudyn.itemInterface import (ObjectConnectorRigidBodySpringDamper,
 from ..films.journal import JournalFilm
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import AddStepFunction
-from ._coupling import (Coupling, edge_contact, registry, CONTACT_SMOOTHING,
-                        ONLINE_FILM_TOLERANCE, apply_film_tolerance)
+from ._coupling import (Coupling, JournalFilmLoads, registry, ONLINE_FILM_TOLERANCE,
+                        apply_film_tolerance)
 from .bearings import _contact_stiffness
 
 __all__ = ["CreateJournalBearingConnector", "CreateThrustBearingConnector",
@@ -116,30 +116,13 @@ class _ConnectorCoupling(Coupling):
         return True
 
 
-class JournalConnectorCoupling(_ConnectorCoupling):
+class JournalConnectorCoupling(JournalFilmLoads, _ConnectorCoupling):
     kind = "journal film (connector)"
 
     def __init__(self, mbs, film, name, contact_stiffness, friction_torque):
         super().__init__(mbs, name)
-        self.film = film
-        g = film.geometry
-        self.clearance = g.clearance
-        self.half_length = 0.5 * g.length
-        self.contact_stiffness = float(contact_stiffness)
-        self.contact_delta = CONTACT_SMOOTHING * g.clearance
+        self._setup_film(film, contact_stiffness)
         self.friction_torque = bool(friction_torque)
-        self._kin = np.zeros(11)
-        self._kin_base = np.zeros(11)
-        self._frel = np.zeros(6)
-
-    def films(self):
-        return (self.film,)
-
-    def _commit_films(self):
-        self.film.commit()
-
-    def _solve(self, dt):
-        return self.film.solve_kin(self._kin, dt)
 
     def _set_kin(self, d, rot, v, w):
         sx, sy, dsx, dsy, spin = _axis_kinematics(rot, w)
@@ -156,12 +139,7 @@ class JournalConnectorCoupling(_ConnectorCoupling):
         k[9] = k[10] = 0.0
 
     def _loads(self, t, dt):
-        out = self._timed_solve(t, dt)
-        fr = self._frel
-        fr[:] = out[0:6]
-        if self.contact_stiffness > 0.0:
-            edge_contact(self._kin, fr, self.clearance, self.half_length,
-                         self.contact_stiffness, self.contact_delta)
+        fr = self._film_loads(t, dt)
         r = self._ret
         r[0], r[1], r[2] = -fr[0], -fr[1], 0.0
         r[3], r[4] = -fr[2], -fr[3]
