@@ -402,25 +402,13 @@ class JournalCoupling(JournalFilmLoads, Coupling):
                 "h_min": float(o[8]), "p_max": float(o[6]), "contact": bool(o[9])}
 
 
-class ThrustCoupling(Coupling):
-    """A DoubleActingThrustBearing between a station's (uz, phi_x, phi_y) and ground.
+class ThrustFilmLoads:
+    """The double-acting thrust bearing's part of a coupling (rotor and connector)."""
 
-    Runner tilts equal the rotor tilts: a runner-face point at (r cos p, r sin p) moves by
-    r (phi_x sin p - phi_y cos p) along z, which is the thrust film's tilt convention.
-    """
-
-    kind = "double-acting thrust bearing"
-
-    def __init__(self, model, bearing, name, dofs):
-        super().__init__(model, name, dofs)
+    def _setup_bearing(self, bearing):
         self.bearing = bearing
         self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
         self._kin_base = np.zeros(7)
-        self._fl = np.zeros(3)
-        self._ql = np.zeros(3)
-        self._vl = np.zeros(3)
-        r = bearing.turbine.geometry.r_out
-        self._scale = (bearing.total_clearance, r)
 
     def films(self):
         return (self.bearing.compressor, self.bearing.turbine)
@@ -431,6 +419,25 @@ class ThrustCoupling(Coupling):
     def _solve(self, dt):
         k = self._kin
         return self.bearing.solve_kin(k[0], k[1], k[2], k[3], k[4], k[5], k[6], 0.0, dt)
+
+
+class ThrustCoupling(ThrustFilmLoads, Coupling):
+    """A DoubleActingThrustBearing between a station's (uz, phi_x, phi_y) and ground.
+
+    Runner tilts equal the rotor tilts: a runner-face point at (r cos p, r sin p) moves by
+    r (phi_x sin p - phi_y cos p) along z, which is the thrust film's tilt convention.
+    """
+
+    kind = "double-acting thrust bearing"
+
+    def __init__(self, model, bearing, name, dofs):
+        super().__init__(model, name, dofs)
+        self._setup_bearing(bearing)
+        self._fl = np.zeros(3)
+        self._ql = np.zeros(3)
+        self._vl = np.zeros(3)
+        r = bearing.turbine.geometry.r_out
+        self._scale = (bearing.total_clearance, r)
 
     def _set_kin(self, t, q, q_t):
         np.take(q, self.dofs, out=self._ql)

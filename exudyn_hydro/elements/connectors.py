@@ -44,8 +44,8 @@ from exudyn.itemInterface import (ObjectConnectorRigidBodySpringDamper,
 from ..films.journal import JournalFilm
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import AddStepFunction
-from ._coupling import (Coupling, JournalFilmLoads, registry, ONLINE_FILM_TOLERANCE,
-                        apply_film_tolerance)
+from ._coupling import (Coupling, JournalFilmLoads, ThrustFilmLoads, registry,
+                        ONLINE_FILM_TOLERANCE, apply_film_tolerance)
 from .bearings import _contact_stiffness
 
 __all__ = ["CreateJournalBearingConnector", "CreateThrustBearingConnector",
@@ -158,25 +158,13 @@ class JournalConnectorCoupling(JournalFilmLoads, _ConnectorCoupling):
                 "h_min": float(o[8]), "p_max": float(o[6]), "contact": bool(o[9])}
 
 
-class ThrustConnectorCoupling(_ConnectorCoupling):
+class ThrustConnectorCoupling(ThrustFilmLoads, _ConnectorCoupling):
     kind = "double-acting thrust bearing (connector)"
 
     def __init__(self, mbs, bearing, name, friction_torque):
         super().__init__(mbs, name)
-        self.bearing = bearing
+        self._setup_bearing(bearing)
         self.friction_torque = bool(friction_torque)
-        self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
-        self._kin_base = np.zeros(7)
-
-    def films(self):
-        return (self.bearing.compressor, self.bearing.turbine)
-
-    def _commit_films(self):
-        self.bearing.commit()
-
-    def _solve(self, dt):
-        k = self._kin
-        return self.bearing.solve_kin(k[0], k[1], k[2], k[3], k[4], k[5], k[6], 0.0, dt)
 
     def _set_kin(self, d, rot, v, w):
         sx, sy, dsx, dsy, spin = _axis_kinematics(rot, w)
