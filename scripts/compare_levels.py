@@ -55,7 +55,7 @@ def table(results="results", coarse=True):
 
 
 def _fmt(v):
-    return "  -  " if v is None else f"{v:5.2f}"
+    return "  -  " if v is None or v != v else f"{v:5.2f}"
 
 
 def main(argv=None):

@@ -319,3 +319,14 @@ def test_plot_runup_writes_all_figures(tmp_path):
     assert s["oil_whip_detected"]
     assert s["start_of_oil_whip"] == pytest.approx(r["onset_fraction"], abs=0.05)
     assert s["response_frequency"] == pytest.approx(40.0 / 250.0, abs=0.01)
+
+
+def test_synchronous_resonance_outside_the_run_is_not_reported():
+    """A 1X curve still rising at the end of the run has no resonance inside it."""
+    om = np.linspace(100.0, 1000.0, 50)
+    fn = 1500.0                                  # natural frequency above the range
+    amp = (om / fn) ** 2 / np.abs(1.0 - (om / fn) ** 2)
+    w, a = sp.synchronous_resonance(om, amp)
+    assert math.isnan(w) and a == pytest.approx(amp[-1])
+    w, _ = sp.synchronous_resonance(om[::-1], amp[::-1])   # falling from the start
+    assert math.isnan(w)

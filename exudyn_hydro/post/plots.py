@@ -356,8 +356,11 @@ def plot_runup(path_to_results, out_dir, station=None, bearings=None, *, window_
         "results": str(Path(path_to_results)), "station": station, "status": res.status,
         "model": meta.get("model"), "bearing_model": level, "omega_max": om_max,
         "window_time": on.window_time, "hop_time": on.hop_time,
-        "synchronous_resonance": on.resonance_fraction,
-        "synchronous_resonance_omega": on.resonance_omega,
+        # None: the 1X amplitude peaks at an end of the run (resonance outside it)
+        "synchronous_resonance": None if math.isnan(on.resonance_fraction)
+        else on.resonance_fraction,
+        "synchronous_resonance_omega": None if math.isnan(on.resonance_omega)
+        else on.resonance_omega,
         "oil_whip_detected": on.detected,
         "start_of_oil_whip": on.onset_fraction if on.detected else None,
         "onset_omega": on.onset_omega if on.detected else None,

@@ -389,7 +389,12 @@ def order_track(t, omega, signal, order=1.0, *, nperseg=None, window_time=None, 
 
 def synchronous_resonance(omega, amplitude):
     """Speed (rad/s) and amplitude of the peak of a resonance curve, refined by a parabola
-    through the largest sample and its two neighbours (in omega)."""
+    through the largest sample and its two neighbours (in omega).
+
+    (NaN, amplitude) when the largest sample is the first or the last one: the curve still
+    rises at the end of the run (or falls from its start), so the resonance lies outside
+    the range and its speed is unknown.
+    """
     om = np.asarray(omega, dtype=float)
     a = np.asarray(amplitude, dtype=float)
     ok = np.isfinite(om) & np.isfinite(a)
@@ -397,6 +402,8 @@ def synchronous_resonance(omega, amplitude):
     if om.size == 0:
         return math.nan, math.nan
     k = int(np.argmax(a))
+    if k == 0 or k == a.size - 1:
+        return math.nan, float(a[k])
     if 0 < k < a.size - 1:
         x0, x1, x2 = om[k - 1:k + 2]
         y0, y1, y2 = a[k - 1:k + 2]
