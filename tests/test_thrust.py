@@ -471,3 +471,18 @@ def test_aligned_bad_input():
         tc_film(angular="nonuniform")
     with pytest.raises(ValueError):
         tc_film(n_phi=4, angular="aligned")      # 5 pieces need >= 5 cells
+
+
+def test_full_film_multigrid_divergence_restarts_with_plain_correction():
+    """The over-corrected multigrid diverged on a pure-squeeze full film with an odd radial
+    count (16 x 17 per pad: the radius is not coarsened); the solve now restarts from its
+    warm start with the plain correction (kernels/film_solve.py) and converges to the value
+    of the neighbouring grids."""
+    seg = 2 * math.pi / 8
+    geo = ThrustPadGeometry(8, 6e-3, 12e-3, 0.15 * seg, 100e-6, 0.55 * seg, 25e-6, 0.30 * seg)
+    forces = {}
+    for n_phi, n_r in ((16, 17), (16, 16)):
+        f = ThrustFilm(geo, DEFAULT_OIL, clearance=15e-6, n_phi=n_phi, n_r=n_r,
+                       cavitation="none")
+        forces[n_r] = f.solve(z=15e-6, vz=-1e-3).force       # raises if not converged
+    assert forces[17] == pytest.approx(forces[16], rel=5e-3)

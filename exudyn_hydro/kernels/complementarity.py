@@ -17,7 +17,7 @@ sweep changes nothing, so the complementarity conditions hold cell by cell.
 from .._jit import jit
 from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, sweep_lines
 from .reynolds import pressure_span, residual_field
-from .multigrid import build_coarse, apply_coarse
+from .multigrid import OVER, build_coarse, apply_coarse
 
 
 @jit
@@ -128,7 +128,7 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
             residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                            F_old, inv_dt, mask, R)
             apply_coarse(p, F, dF, R, mask, False, T, 0.0, 0.0, 1.0, 1.0,
-                         nl, m1, m2, off, first, ratio, A, wl, wm)
+                         nl, m1, m2, off, first, ratio, A, wl, wm, OVER)
             for i in range(n1):
                 for j in range(n2):
                     if mask[i, j] < 0 and p[i, j] < p_cav:

@@ -16,7 +16,7 @@ from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, r
                        linear_residual_field, pressure_span, update_fraction_field,
                        mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
-from .multigrid import build_coarse, apply_coarse
+from .multigrid import build_coarse, apply_coarse, OVER
 
 #: Iterations after which a two-phase solve that has not converged is restarted with half
 #: the relaxation (warm solves take 5-10, cold starts of large films a few hundred); the
@@ -46,7 +46,8 @@ def _filled_set_changed(F, snap):
 @jit
 def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                  F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
-                 max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc):
+                 max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc,
+                 over):
     """Iterate line sweeps + multigrid corrections to convergence (full film or two-phase).
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
@@ -57,6 +58,9 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     m1 ... wm: multigrid level hierarchy (multigrid.py; m1 empty: no coarse correction);
     Li, Si, Lj: line factor scratch (reynolds.factor_lines); R, bsrc: (n1, n2) scratch
     for the residual and the full-film right-hand side (two-phase: the filled-set snapshot).
+    over: over-correction of the coarse correction (multigrid.OVER; 1.0 after a divergence).
+    A diverging iteration (the update 1000 times its best, or NaN) stops early, as does a
+    stalled two-phase one, so that solve_film can restart it; returns True then.
     stats[0] <- iterations, stats[1] <- last relative pressure update,
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
@@ -70,8 +74,10 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     it = 0
     rel = 1.0
     floor = 1.0
-    best = 1e300
-    mark = 1e300       # best update at the last halving of it
+    early = False
+    best = 1e300       # smallest relative update so far
+    best_d = 1e300     # smallest absolute update so far (Pa): a divergence grows p, the
+    mark = 1e300       # relative update alone stays O(1); best at its last halving
     it_mark = 0
     while it < max_iter:
         it += 1
@@ -91,26 +97,31 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             d = sweep_linear(p, bsrc, g1, g2, fixed, Li, Si, Lj, omega, w2, R)
             linear_residual_field(p, bsrc, g1, g2, fixed, R)
         dc = apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
-                          nl, m1, m2, off, first, ratio, A, wl, wm)
+                          nl, m1, m2, off, first, ratio, A, wl, wm, over)
         if dc > d:
             d = dc
         rel = d / pressure_span(p, floor)
         if rel < tol:
             break
+        # a diverging (or, two-phase, stalled) iteration: stop early, solve_film restarts it
+        # from the warm start with less relaxation / over-correction
+        best = rel if rel < best else best
+        best_d = d if d < best_d else best_d
+        if not rel == rel or (it >= 20 and (rel > 1e3 * best or d > 1e3 * best_d)):
+            early = True
+            break
         if two_phase:
-            # a diverging or stalled two-phase iteration: stop early, the caller retries
-            # from the warm start with a smaller relaxation (solve_film)
-            best = rel if rel < best else best
             if best < 0.5 * mark:
                 mark = best
                 it_mark = it
-            if not rel == rel or (it >= 20 and rel > 1e3 * best) \
-                    or it - it_mark > TWO_PHASE_NO_PROGRESS:
+            if it - it_mark > TWO_PHASE_NO_PROGRESS:
+                early = True
                 break
     stats[0] = it
     stats[1] = rel
     stats[2] = 0.0   # filled in with the mass balance (reynolds.mass_flows)
     stats[3] = 1.0 if rel < tol else 0.0
+    return early
 
 
 @jit
@@ -144,7 +155,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     two-phase solve that diverges (the update grows 1000-fold over its best) or stalls
     (no halving of the best update in TWO_PHASE_NO_PROGRESS iterations, or more than
     TWO_PHASE_STALL in all) restarts from that same field with half the relaxation,
-    up to TWO_PHASE_RETRIES times: the result stays a function of the state alone.
+    up to TWO_PHASE_RETRIES times; a diverging full-film solve restarts once with the plain
+    (not over-) corrected multigrid: the result stays a function of the state alone.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
@@ -180,12 +192,13 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
                 lim = TWO_PHASE_STALL
-            solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                         hdot, F_acc, inv_dt, fixed, True, T, prm[3], prm[4], prm[5], prm[6],
-                         omega, tol, lim, w1, w2, stats, m1, m2, off, first, ratio, A,
-                         wl, wm, Li, Si, Lj, R, bsrc)
+            early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
+                                 h, hdot, F_acc, inv_dt, fixed, True, T, prm[3], prm[4],
+                                 prm[5], prm[6], omega, tol, lim, w1, w2, stats, m1, m2, off,
+                                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, OVER)
             total += stats[0]
-            if stats[3] == 1.0:
+            # restart only a diverged or stalled solve, not one that used up max_iter
+            if stats[3] == 1.0 or not (early or lim < max_iter):
                 break
         stats[0] = total
     elif model == MODEL_REYNOLDS or model == MODEL_JFO:
@@ -194,9 +207,20 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                               prm[10], prm[8], tol, max_iter, T, w1, w2, stats, Li, Si,
                               Lj, m1, m2, off, first, ratio, A, wl, wm, R)
     else:
-        solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                     F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
-                     max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc)
+        early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                             hdot, F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8],
+                             tol, max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm,
+                             Li, Si, Lj, R, bsrc, OVER)
+        if early:
+            # the over-corrected multigrid diverged (seen on semi-coarsened grids, e.g. an
+            # odd radial count): once more from the warm start with the plain correction
+            used = stats[0]
+            _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, False)
+            solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                         F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
+                         max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si,
+                         Lj, R, bsrc, 1.0)
+            stats[0] += used
     p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
                inv_dt, fixed, p_skip, supply_out, flows)

@@ -332,8 +332,8 @@ def _galerkin(lv, m1, m2, off, ratio, A):
 
 
 @jit
-def _prolong(lv, m1, m2, off, ratio, A):
-    """X of level lv += OVER * X of level lv+1 (piecewise constant, active cells)."""
+def _prolong(lv, m1, m2, off, ratio, A, over):
+    """X of level lv += over * X of level lv+1 (piecewise constant, active cells)."""
     n1 = m1[lv]
     n2 = m2[lv]
     o = off[lv]
@@ -350,12 +350,13 @@ def _prolong(lv, m1, m2, off, ratio, A):
         for j in range(n2):
             k = o + i * n2 + j
             if ACT[k] != 0.0:
-                X[k] += OVER * X[oc + (i >> s1) * c2 + (j >> s2)]
+                X[k] += over * X[oc + (i >> s1) * c2 + (j >> s2)]
 
 
 @jit
-def v_cycle(nl, m1, m2, off, ratio, A, wl, wm, coarse_sweeps):
-    """Approximately solve level 0 (A[5] right-hand side) into A[6], starting from 0."""
+def v_cycle(nl, m1, m2, off, ratio, A, wl, wm, coarse_sweeps, over):
+    """Approximately solve level 0 (A[5] right-hand side) into A[6], starting from 0;
+    ``over``: over-correction of the prolongations (OVER, or 1 after a divergence)."""
     o = off[0]
     for k in range(o, off[1]):
         A[6, k] = 0.0
@@ -366,7 +367,7 @@ def v_cycle(nl, m1, m2, off, ratio, A, wl, wm, coarse_sweeps):
     for s in range(coarse_sweeps):
         _line_sweeps(nl - 1, m1, m2, off, A, wl, wm)
     for lv in range(nl - 2, -1, -1):
-        _prolong(lv, m1, m2, off, ratio, A)
+        _prolong(lv, m1, m2, off, ratio, A, over)
         for s in range(POST_SWEEPS):
             _line_sweeps(lv, m1, m2, off, A, wl, wm)
 
@@ -470,8 +471,9 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
 
 @jit
 def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
-                 nl, m1, m2, off, first, ratio, A, wl, wm):
-    """Restrict the fine residual R (kg/s), V-cycle on the built hierarchy, add the correction.
+                 nl, m1, m2, off, first, ratio, A, wl, wm, over):
+    """Restrict the fine residual R (kg/s), V-cycle on the built hierarchy, add the correction
+    times ``over`` (OVER; 1.0 is the safe plain correction).
 
     Returns the largest |dp| applied (Pa).
     """
@@ -496,14 +498,14 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
             if ACT[kc] == 0.0 or not _takes_correction(fixed, F, i, j, two_phase):
                 continue
             B[kc] -= R[i, j]
-    v_cycle(nl, m1, m2, off, ratio, A, wl, wm, COARSE_SWEEPS)
+    v_cycle(nl, m1, m2, off, ratio, A, wl, wm, COARSE_SWEEPS, over)
     X = A[6]
     big = 0.0
     for i in range(n1):
         for j in range(n2):
             if ACT[o + (i >> s1) * cm2 + (j >> s2)] != 0.0 and _takes_correction(fixed, F, i, j,
                                                                              two_phase):
-                dlt = OVER * X[o + (i >> s1) * cm2 + (j >> s2)]
+                dlt = over * X[o + (i >> s1) * cm2 + (j >> s2)]
                 c = _apply_update(p, F, dF, i, j, dlt, two_phase, T, r0, alpha_b, p0, T0)
                 if c > big:
                     big = c
