@@ -4,7 +4,8 @@ import numpy as np
 
 def check_number(name, v, unit, lo=None, strict=False):
     """Require a finite real ``v`` (>= lo, or > lo if ``strict``); else a ValueError naming it."""
-    ok = isinstance(v, (int, float, np.floating, np.integer)) and bool(np.isfinite(v))
+    ok = (isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool)
+          and bool(np.isfinite(v)))
     if ok and lo is not None:
         ok = v > lo if strict else v >= lo
     if not ok:
@@ -15,3 +16,11 @@ def check_number(name, v, unit, lo=None, strict=False):
 def check_positive(name, v, unit):
     """Require a finite number > 0 (in ``unit``)."""
     check_number(name, v, unit, lo=0, strict=True)
+
+
+def check_open_unit(name, v):
+    """Require a number in the open interval (0, 1), e.g. a relative tolerance."""
+    ok = (isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool)
+          and 0.0 < v < 1.0)
+    if not ok:
+        raise ValueError(f"{name} must be a number in (0, 1), got {v!r}")

@@ -71,6 +71,7 @@ from .elements.rotor import RotorModel, AddStepFunction, RotorSimulationSettings
 from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
 from .rotor.timoshenko import DOFS_PER_NODE
+from ._checks import check_positive
 
 __all__ = ["RunUp", "RunUpSettings", "RunUpError", "collect_films",
            "default_absolute_tolerance"]
@@ -443,12 +444,8 @@ class RunUp:
                                       and v >= s.stepSize):
                 raise ValueError(f"{name} must be None or a finite number >= stepSize "
                                  f"({s.stepSize} s), got {v!r}")
-        if s.absoluteTolerance is not None and not (
-                isinstance(s.absoluteTolerance, (int, float)) and not isinstance(
-                    s.absoluteTolerance, bool) and math.isfinite(s.absoluteTolerance)
-                and s.absoluteTolerance > 0):
-            raise ValueError(f"absoluteTolerance must be None or a finite number > 0 (N), "
-                             f"got {s.absoluteTolerance!r}")
+        if s.absoluteTolerance is not None:
+            check_positive("absoluteTolerance", s.absoluteTolerance, "(N), or None")
         if not (isinstance(s.staticGuess, (int, float)) and 0.0 <= s.staticGuess < 1.0):
             raise ValueError(f"staticGuess must lie in [0, 1) (of the clearance), got "
                              f"{s.staticGuess!r}")

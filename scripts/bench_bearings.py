@@ -166,11 +166,11 @@ def main():
                     help="absolute Newton tolerance (N); default: the run-up driver's, "
                          "1e-5 x the weight")
     ap.add_argument("--fd", choices=("central", "forward"), default="forward",
-                    help="finite-difference scheme of the journal-film Jacobians")
+                    help="finite-difference scheme of the film Jacobians")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
-    from exudyn_hydro.elements._coupling import JournalCoupling
-    JournalCoupling.fd_scheme = a.fd
+    from exudyn_hydro.elements._coupling import Coupling
+    Coupling.fd_scheme = a.fd
     newton = {k: v for k, v in (("maxModifiedNewtonIterations", a.max_mod),
                                  ("newtonTolerance", a.rtol),
                                  ("absoluteTolerance", a.atol)) if v is not None}

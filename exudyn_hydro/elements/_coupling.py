@@ -28,6 +28,7 @@ import time
 
 import numpy as np
 
+from .._checks import check_open_unit
 from ..films._base import FilmConvergenceError
 
 #: Relative position step of the film Jacobian (-, of the clearance).
@@ -66,10 +67,7 @@ def apply_film_tolerance(films, tolerance):
     """Set the tolerance of every film of an element (None: keep the films' own)."""
     if tolerance is None:
         return
-    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) \
-            or not (0.0 < tolerance < 1.0):
-        raise ValueError(f"filmTolerance must be None or a number in (0, 1), got "
-                         f"{tolerance!r}")
+    check_open_unit("filmTolerance", tolerance)
     for f in films:
         f.tolerance = tolerance
 
@@ -133,6 +131,8 @@ class Coupling:
     """Base: history bookkeeping, counters and error context shared by all films."""
 
     kind = "film"
+    #: 'central' or 'forward' finite differences for the Jacobian (see ``jacobian``).
+    fd_scheme = FD_SCHEME
 
     def __init__(self, model, name, dofs, mbs=None):
         self.model = model
@@ -196,6 +196,35 @@ class Coupling:
 
     def kinematics_text(self):
         return np.array2string(self._kin, precision=4)
+
+    def _differences(self, t, dt, k0, f0, index, steps):
+        """Finite-difference columns of the loads (``self._loads``) with respect to the
+        kinematics entries ``index`` (steps ``steps``) about ``k0``: forward from ``f0``,
+        or central when ``f0`` is None. Leaves ``self._kin`` at k0."""
+        kin = self._kin
+        D = None
+        for col, (j, hj) in enumerate(zip(index, steps)):
+            kin[:] = k0
+            kin[j] += hj
+            fp = self._loads(t, dt).copy()
+            if D is None:
+                D = np.empty((fp.size, len(steps)))
+            if f0 is None:
+                kin[j] -= 2.0 * hj
+                D[:, col] = (fp - self._loads(t, dt)) / (2.0 * hj)
+            else:
+                D[:, col] = (fp - f0) / hj
+        kin[:] = k0
+        return D
+
+    def _base_loads(self, t, dt, k0, base):
+        """Loads at k0 for forward differences (None for central): the last residual
+        evaluation ``base`` if it was made at k0, else a fresh solve."""
+        if self.fd_scheme == "central":
+            return None
+        if self._last_is_base and np.array_equal(k0, self._kin_base):
+            return base.copy()
+        return self._loads(t, dt).copy()
 
     def post_step(self, mbs, t):
         """Commit at the accepted step: the last base evaluation is the accepted state (the
@@ -276,8 +305,6 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     """
 
     kind = "journal film"
-    #: 'central' or 'forward' finite differences for the Jacobian (see ``jacobian``).
-    fd_scheme = FD_SCHEME
 
     def __init__(self, model, film, name, dofs, A, journal_spin="rotor", bore_spin=None,
                  contact_stiffness=0.0):
@@ -343,45 +370,20 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
-        kin = self._kin
-        k0 = kin.copy()
-        if self.fd_scheme == "central":
-            f0 = None
-        elif self._last_is_base and np.array_equal(k0, self._kin_base):
-            f0 = self._f_base.copy()
-        else:
-            f0 = self._loads(t, dt).copy()
+        k0 = self._kin.copy()
+        f0 = self._base_loads(t, dt, k0, self._f_base)
         c, hl = self.clearance, self.half_length
         hx = POSITION_STEP * c
         v = max(math.hypot(k0[4], k0[5]), hl * math.hypot(k0[6], k0[7]))
         hv = VELOCITY_STEP * max(v, VELOCITY_FLOOR)
-        steps = (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl)
-        D = np.empty((6, 8))
-        central = self.fd_scheme == "central"
-        for j in range(8):
-            kin[:] = k0
-            kin[j] += steps[j]
-            if central:
-                fp = self._loads(t, dt).copy()
-                kin[j] -= 2.0 * steps[j]
-                D[:, j] = (fp - self._loads(t, dt)) / (2.0 * steps[j])
-            else:
-                D[:, j] = (self._loads(t, dt) - f0) / steps[j]
+        D = self._differences(t, dt, k0, f0, range(8),
+                              (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl))
         Jq = self.B @ D[:, :4] @ self.A
         Jv = self.B @ D[:, 4:] @ self.A
         for s, ik in ((self._sj, 8), (self._sb, 9)):
-            if s < 0:
-                continue
-            hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
-            kin[:] = k0
-            kin[ik] += hs
-            if central:
-                fp = self._loads(t, dt).copy()
-                kin[ik] -= 2.0 * hs
-                Jv[:, s] += self.B @ ((fp - self._loads(t, dt)) / (2.0 * hs))
-            else:
-                Jv[:, s] += self.B @ ((self._loads(t, dt) - f0) / hs)
-        kin[:] = k0
+            if s >= 0:
+                hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
+                Jv[:, s] += self.B @ self._differences(t, dt, k0, f0, (ik,), (hs,))[:, 0]
         self._last_is_base = False
         return self.dofs, Jq, Jv
 
@@ -447,6 +449,10 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         k[3:6] = self._vl
         k[6] = self.model.speed_profile.omega(t)
 
+    def _loads(self, t, dt):
+        """Net axial force and tilting moments on the runner (N, N m)."""
+        return self._timed_solve(t, dt)[0:3]
+
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
         out = self._timed_solve(t, self.dt(t))
@@ -459,34 +465,17 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in (uz, tilts) and their rates:
         forward (6 solves, the residual evaluation at the same state as base point) or
-        central (12), as ``JournalCoupling.fd_scheme``."""
+        central (12), as ``fd_scheme``."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
-        kin = self._kin
-        k0 = kin.copy()
-        central = JournalCoupling.fd_scheme == "central"
-        if central:
-            f0 = None
-        elif self._last_is_base and np.array_equal(k0, self._kin_base):
-            f0 = self.bearing.out[0:3].copy()
-        else:
-            f0 = self._timed_solve(t, dt)[0:3].copy()
+        k0 = self._kin.copy()
+        f0 = self._base_loads(t, dt, k0, self.bearing.out[0:3])
         s, r = self._scale
         hx = POSITION_STEP * s
         hv = VELOCITY_STEP * max(abs(k0[3]), VELOCITY_FLOOR)
-        steps = (hx, hx / r, hx / r, hv, hv / r, hv / r)
-        D = np.empty((3, 6))
-        for j in range(6):
-            kin[:] = k0
-            kin[j] += steps[j]
-            fp = self._timed_solve(t, dt)[0:3].copy()
-            if central:
-                kin[j] -= 2.0 * steps[j]
-                D[:, j] = (fp - self._timed_solve(t, dt)[0:3]) / (2.0 * steps[j])
-            else:
-                D[:, j] = (fp - f0) / steps[j]
-        kin[:] = k0
+        D = self._differences(t, dt, k0, f0, range(6),
+                              (hx, hx / r, hx / r, hv, hv / r, hv / r))
         self._last_is_base = False
         return self.dofs, D[:, :3], D[:, 3:]
 

@@ -41,6 +41,7 @@ import math
 import numpy as np
 from exudyn.itemInterface import MarkerNodeCoordinate
 
+from .._checks import check_positive
 from ..films.journal import JournalFilm
 from ..films.supply import CircumferentialGroove
 from ..films.thrust import DoubleActingThrustBearing
@@ -68,9 +69,7 @@ def _model_of(mbs, rotorItems):
 
 
 def _positive(name, v, unit):
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
-            or not math.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} must be a finite number > 0 ({unit}), got {v!r}")
+    check_positive(name, v, unit)
     return float(v)
 
 

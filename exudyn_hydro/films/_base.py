@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import constants as C
+from .._checks import check_open_unit
 from ..kernels import multigrid as MG
 
 
@@ -102,9 +103,7 @@ class FilmHistory:
 
     @tolerance.setter
     def tolerance(self, tol):
-        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating)) \
-                or not (0.0 < tol < 1.0):
-            raise ValueError(f"tolerance must be a number in (0, 1), got {tol!r}")
+        check_open_unit("tolerance", tol)
         self._prm[11] = float(tol)
 
     def commit(self):
