@@ -17,6 +17,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import journal_film as K
 from ..kernels.journal_film import journal_step
+from ..kernels.journal_gap import face_fluidity
 from .supply import FeedHole, AxialGroove, CircumferentialGroove
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_positive as _positive
@@ -209,6 +210,8 @@ class JournalFilm(FilmHistory):
         T0 = lubricant.T0 if temperature is None else float(temperature)
         self._T = np.full((n1, n2), T0)
         self._eta = np.empty((n1, n2))
+        self._fl1 = np.empty((n1, n2))
+        self._fl2 = np.empty((n1, n2 + 1))
         rho = lubricant.density(T0)
 
         # supply cells
@@ -274,6 +277,7 @@ class JournalFilm(FilmHistory):
             raise ValueError("temperature must be finite and > 0 K")
         self._T[:] = T
         self._eta[:] = self.lubricant.viscosity(self._T)
+        face_fluidity(self._eta, self._fl1, self._fl2)
         self._prm[0] = self.lubricant.density(float(self._T.mean()))
         lo_open, hi_open = self._open
         # the edge conductances are switched off for sealed edges through eta -> inf would be
@@ -311,7 +315,7 @@ class JournalFilm(FilmHistory):
         if dt <= 0:
             raise ValueError(f"dt must be > 0 s (or inf for steady), got {dt!r}")
         self._prepare_step(dt)
-        journal_step(kin, self._geo, self._prm, self._eta, self._T, self._p, self._F, self._dF,
+        journal_step(kin, self._geo, self._prm, self._eta, self._fl1, self._fl2, self._T, self._p, self._F, self._dF,
                      self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                      self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                      self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out,

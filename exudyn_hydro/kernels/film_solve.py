@@ -222,6 +222,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                          Lj, R, bsrc, 1.0)
             stats[0] += used
     p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
+    full_film = model != MODEL_TWO_PHASE and model != MODEL_REYNOLDS and model != MODEL_JFO
+    if full_film:
+        # F = 1: the cell balances are the linear residual A p - b
+        linear_residual_field(p, bsrc, g1, g2, fixed, R)
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, p_skip, supply_out, flows)
+               inv_dt, fixed, p_skip, supply_out, flows, R, full_film)
     stats[2] = flows[4]

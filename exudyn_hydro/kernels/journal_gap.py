@@ -73,12 +73,29 @@ def _step_face(hm, hp):
 
 
 @jit
-def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
+def face_fluidity(eta, fl1, fl2):
+    """Face fluidities 1/eta (1/(Pa s)) of the journal grid from the cell viscosity eta.
+
+    fl1[i, j]: circumferential face i-1/2 (mean of the two cells' viscosities), fl2[i, j]:
+    axial face j-1/2, the edge faces j = 0 and j = n2 taking their cell's viscosity. Called
+    when the viscosity changes, so that the per-step assembly needs no division.
+    """
+    n1, n2 = eta.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        for j in range(n2):
+            fl1[i, j] = 2.0 / (eta[i, j] + eta[im, j])
+            fl2[i, j] = 1.0 / eta[i, 0] if j == 0 else 2.0 / (eta[i, j] + eta[i, j - 1])
+        fl2[i, n2] = 1.0 / eta[i, n2 - 1]
+
+
+@jit
+def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot):
     """Fill the face coefficients of reynolds.py for a journal film.
 
-    eta (n1, n2) cell viscosity (Pa s), rho density (kg/m^3). Returns the smallest
-    gap (m) over cell centres and faces, negative where the surfaces overlap; the film
-    itself is limited to h >= h_floor = geo[7]. The bore profile is evaluated once per
+    fl1, fl2: face fluidities (1/(Pa s), face_fluidity), rho density (kg/m^3). Returns the
+    smallest gap (m) over cell centres and faces, negative where the surfaces overlap; the
+    film itself is limited to h >= h_floor = geo[7]. The bore profile is evaluated once per
     angle, on both sides of every circumferential face, so that the steps between lobes
     are treated by _step_face.
     """
@@ -99,12 +116,17 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
     om_b = kin[9]
     side = 1e-9 * dth
     hmin = 1e300
-    k_p = rho / 12.0
+    # constant factors of the face coefficients (hoisted: without fastmath the compiler
+    # keeps every division of a written-out product)
+    k1 = rho / 12.0 * dz / dx
+    k2 = rho / 12.0 * dx / dz
+    k2e = 2.0 * k2                      # edge faces are half a cell from the centre
+    kc = rho * u_mean * dz
     area = rho * dx * dz
+    lobed = e_p != 0.0
     for i in range(n1):
         th_c = (i + 0.5) * dth
         th_f = i * dth
-        im = i - 1 if i > 0 else n1 - 1
         cc = math.cos(th_c)
         sc = math.sin(th_c)
         cf = math.cos(th_f)
@@ -112,49 +134,41 @@ def journal_coefficients(kin, geo, rho, eta, g1, c1, g2, c2, a_st, h, hdot):
         clc, dclc = bore_clearance(th_c - phi_b, c_l, e_p, n_lobes, th_s, alpha)
         clm, _ = bore_clearance(th_f - side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
         clp, _ = bore_clearance(th_f + side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
-        for j in range(n2):
-            z_c = -0.5 * L + (j + 0.5) * dz
-            exz = kin[0] + z_c * kin[3]
-            eyz = kin[1] - z_c * kin[2]
-            hc = clc - exz * cc - eyz * sc
-            if hc < hmin:
-                hmin = hc
+        hd0 = -om_b * dclc - kin[4] * cc - kin[5] * sc
+        hd1 = -kin[7] * cc + kin[6] * sc          # d(hdot)/dz
+        h0 = clc - kin[0] * cc - kin[1] * sc      # centre-line gap and its slope along z
+        h1 = -kin[3] * cc + kin[2] * sc
+        f0 = kin[0] * cf + kin[1] * sf            # journal offset towards the face angle
+        f1 = kin[3] * cf - kin[2] * sf
+        for j in range(n2 + 1):
+            z_f = -0.5 * L + j * dz
+            # axial face j-1/2 (j = 0 and n2 are the edges, half a cell away)
+            hz = h0 + z_f * h1
+            hmin = hz if hz < hmin else hmin
+            hz = hz if hz > hf else hf
+            g2[i, j] = (k2e if (j == 0 or j == n2) else k2) * hz * hz * hz * fl2[i, j]
+            c2[i, j] = 0.0
+            if j == n2:
+                break
+            z_c = z_f + 0.5 * dz
+            hc = h0 + z_c * h1
+            hmin = hc if hc < hmin else hmin
             h[i, j] = hc if hc > hf else hf
-            hdot[i, j] = (-om_b * dclc - (kin[4] + z_c * kin[7]) * cc
-                          - (kin[5] - z_c * kin[6]) * sc)
+            hdot[i, j] = hd0 + z_c * hd1
             a_st[i, j] = area
             # circumferential face i-1/2
-            ef_ = exz * cf + eyz * sf
+            ef_ = f0 + z_c * f1
             hm = clm - ef_
-            hp = clp - ef_
-            if hm < hmin:
-                hmin = hm
-            if hp < hmin:
-                hmin = hp
+            hmin = hm if hm < hmin else hmin
             hm = hm if hm > hf else hf
-            hp = hp if hp > hf else hf
-            h3, hu = _step_face(hm, hp)
-            ef = 0.5 * (eta[i, j] + eta[im, j])
-            g1[i, j] = k_p * h3 / ef * dz / dx
-            c1[i, j] = rho * u_mean * hu * dz
-            # axial face j-1/2 (j = 0 is the edge, half a cell away)
-            z_f = -0.5 * L + j * dz
-            hz = clc - (kin[0] + z_f * kin[3]) * cc - (kin[1] - z_f * kin[2]) * sc
-            if hz < hmin:
-                hmin = hz
-            if hz < hf:
-                hz = hf
-            if j == 0:
-                g2[i, 0] = k_p * hz * hz * hz / eta[i, 0] * dx / (0.5 * dz)
+            if lobed:
+                hp = clp - ef_
+                hmin = hp if hp < hmin else hmin
+                hp = hp if hp > hf else hf
+                h3, hu = _step_face(hm, hp)
             else:
-                ef = 0.5 * (eta[i, j] + eta[i, j - 1])
-                g2[i, j] = k_p * hz * hz * hz / ef * dx / dz
-            c2[i, j] = 0.0
-        hz = clc - (kin[0] + 0.5 * L * kin[3]) * cc - (kin[1] - 0.5 * L * kin[2]) * sc
-        if hz < hmin:
-            hmin = hz
-        if hz < hf:
-            hz = hf
-        g2[i, n2] = k_p * hz * hz * hz / eta[i, n2 - 1] * dx / (0.5 * dz)
-        c2[i, n2] = 0.0
+                h3 = hm * hm * hm
+                hu = hm
+            g1[i, j] = k1 * h3 * fl1[i, j]
+            c1[i, j] = kc * hu
     return hmin

@@ -40,45 +40,48 @@ def journal_loads(p, F, h, eta, kin, geo, p_amb, p_cav, half_sommerfeld, out):
     tb = 0.0
     pmax = -1e300
     fmin = 1.0
+    du = ub - uj
+    i2dx = 0.5 / dx
+    lo = p_cav if half_sommerfeld else -1e300
+    # column sums first: the angle's cos/sin multiply once per column
     for i in range(n1):
         th = (i + 0.5) * dth
         ct = math.cos(th)
         st = math.sin(th)
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
+        sp = 0.0      # sum of gauge pressures (Pa)
+        szp = 0.0     # their first moment along z (Pa m)
+        ss = 0.0      # Couette shear stress (Pa)
+        sq = 0.0      # Poiseuille shear stress h/2 dp/dx (Pa)
         for j in range(n2):
             z = -0.5 * L + (j + 0.5) * dz
             pc = p[i, j]
             pm = p[im, j]
             pp = p[ip, j]
-            if half_sommerfeld:
-                if pc < p_cav:
-                    pc = p_cav
-                if pm < p_cav:
-                    pm = p_cav
-                if pp < p_cav:
-                    pp = p_cav
+            pc = pc if pc > lo else lo
+            pm = pm if pm > lo else lo
+            pp = pp if pp > lo else lo
             pg = pc - p_amb
-            if pg > pmax:
-                pmax = pg
-            if F[i, j] < fmin:
-                fmin = F[i, j]
-            dfx = -pg * ct * dA
-            dfy = -pg * st * dA
-            fx += dfx
-            fy += dfy
-            mx -= z * dfy
-            my += z * dfx
+            pmax = pg if pg > pmax else pmax
+            Fc = F[i, j]
+            fmin = Fc if Fc < fmin else fmin
+            sp += pg
+            szp += z * pg
             hh = h[i, j]
-            dpdx = (pp - pm) / (2.0 * dx)
-            shear = eta[i, j] * F[i, j] * (ub - uj) / hh
-            tj += R * (shear - 0.5 * hh * dpdx) * dA
-            tb += R * (-shear - 0.5 * hh * dpdx) * dA
-    out[0] = fx
-    out[1] = fy
-    out[2] = mx
-    out[3] = my
-    out[4] = tj
-    out[5] = tb
+            ss += eta[i, j] * Fc * du / hh
+            sq += 0.5 * hh * (pp - pm) * i2dx
+        fx -= ct * sp
+        fy -= st * sp
+        mx += st * szp
+        my -= ct * szp
+        tj += ss - sq
+        tb -= ss + sq
+    out[0] = fx * dA
+    out[1] = fy * dA
+    out[2] = mx * dA
+    out[3] = my * dA
+    out[4] = tj * R * dA
+    out[5] = tb * R * dA
     out[6] = pmax
     out[7] = fmin

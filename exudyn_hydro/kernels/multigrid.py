@@ -388,9 +388,34 @@ def _takes_correction(fixed, F, i, j, two_phase):
 
 
 @jit
+def _coarse_face(D, W_or_S, E_or_N, K, L, g, tk, tl):
+    """Add the fine face of conductance g between cell k (aggregate K) and its lower
+    neighbour l (aggregate L) to the coarse stencils; tk, tl: the cells take corrections."""
+    if tk and tl:
+        if K != L:
+            D[K] += g
+            D[L] += g
+            W_or_S[K] -= g
+            E_or_N[L] -= g
+    elif tk:
+        D[K] += g
+    elif tl:
+        D[L] += g
+
+
+@jit
 def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
                  nl, m1, m2, off, first, ratio, A, wl):
-    """Aggregate the fine Newton Jacobian into the coarse stencils of every level."""
+    """Aggregate the fine Newton Jacobian into the coarse stencils of every level.
+
+    The first coarse level is P^T J P over the cells that take corrections
+    (_takes_correction): there the Newton Jacobian is the full-film conductance matrix
+    (the two-phase slope dF/dp is zero in filled cells), so P^T J P is a sum over the fine
+    faces: a face inside an aggregate cancels, a face between two aggregates couples them,
+    a face to a cell without correction (supply, degassed) or an open edge adds its
+    conductance to the diagonal only. One pass over the faces, no per-cell branching on
+    the neighbours' aggregates.
+    """
     if nl == 0:
         return
     n1, n2 = p.shape
@@ -416,52 +441,25 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
         ACT[k] = 0.0
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
-        ip = i + 1 if i < n1 - 1 else 0
-        a1 = i >> s1
-        am = im >> s1
-        ap = ip >> s1
+        a1 = o + (i >> s1) * cm2
+        am = o + (im >> s1) * cm2
         for j in range(n2):
-            if not _takes_correction(fixed, F, i, j, two_phase):
-                continue
-            a2 = j >> s2
-            kc = o + a1 * cm2 + a2
-            ACT[kc] = 1.0
-            d = _sum_conductance(i, j, g1, g2)
-            jw = -g1[i, j]
-            je = -g1[ip, j]
-            js = -g2[i, j]
-            jn = -g2[i, j + 1]
-            if two_phase:
-                d += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
-                if c1[i, j] > 0.0:
-                    jw -= c1[i, j] * dF[im, j]
-                if c1[ip, j] < 0.0:
-                    je += c1[ip, j] * dF[ip, j]
-                if j > 0 and c2[i, j] > 0.0:
-                    js -= c2[i, j] * dF[i, j - 1]
-                if j < n2 - 1 and c2[i, j + 1] < 0.0:
-                    jn += c2[i, j + 1] * dF[i, j + 1]
-            if _takes_correction(fixed, F, im, j, two_phase):
-                if am == a1:
-                    d += jw
-                else:
-                    W[kc] += jw
-            if _takes_correction(fixed, F, ip, j, two_phase):
-                if ap == a1:
-                    d += je
-                else:
-                    E[kc] += je
-            if j > 0 and _takes_correction(fixed, F, i, j - 1, two_phase):
-                if (j - 1) >> s2 == a2:
-                    d += js
-                else:
-                    S[kc] += js
-            if j < n2 - 1 and _takes_correction(fixed, F, i, j + 1, two_phase):
-                if (j + 1) >> s2 == a2:
-                    d += jn
-                else:
-                    N[kc] += jn
-            D[kc] += d
+            tk = _takes_correction(fixed, F, i, j, two_phase)
+            K = a1 + (j >> s2)
+            if tk:
+                ACT[K] = 1.0
+            # face i-1/2 to the cell (im, j)
+            _coarse_face(D, W, E, K, am + (j >> s2), g1[i, j],
+                         tk, _takes_correction(fixed, F, im, j, two_phase))
+            # face j-1/2: the edge for j = 0, else to the cell (i, j - 1)
+            if j == 0:
+                if tk:
+                    D[K] += g2[i, 0]
+            else:
+                _coarse_face(D, S, N, K, a1 + ((j - 1) >> s2), g2[i, j],
+                             tk, _takes_correction(fixed, F, i, j - 1, two_phase))
+        if _takes_correction(fixed, F, i, n2 - 1, two_phase):
+            D[a1 + ((n2 - 1) >> s2)] += g2[i, n2]
     _finish_level(0, m1, m2, off, A)
     for lv in range(nl - 1):
         _galerkin(lv, m1, m2, off, ratio, A)

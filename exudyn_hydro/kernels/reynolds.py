@@ -344,26 +344,32 @@ def linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdo
     """Right-hand side b of the full-film system A p = b (kg/s).
 
     With F fixed the balance is linear: R = A p - b, where A holds the Poiseuille
-    conductances and b the Couette, squeeze and edge terms; supply cells get b = p_fix
-    (identity rows). Evaluated as b = A p - R(p) at the current p, so it is consistent
-    with cell_residual by construction.
+    conductances between cells and b the edge inflow g2 p_edge, minus the net upwinded
+    Couette outflow and the storage of cell_residual; supply cells get b = p_fix
+    (identity rows).
     """
     n1, n2 = p.shape
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
         for j in range(n2):
-            if fixed[i, j] >= 0:
-                b[i, j] = p[i, j]
-                continue
-            ap = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
-                  - g1[ip, j] * p[ip, j])
-            if j > 0:
-                ap -= g2[i, j] * p[i, j - 1]
-            if j < n2 - 1:
-                ap -= g2[i, j + 1] * p[i, j + 1]
-            b[i, j] = ap - cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
-                                         Fb_hi, a_st, h, hdot, F_old, inv_dt)
+            Fi = F[i, j]
+            jm = j - 1 if j > 0 else 0
+            jp = j + 1 if j < n2 - 1 else n2 - 1
+            f_lo = F[i, jm] if j > 0 else Fb_lo
+            f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
+            r = (g2[i, j] * pb_lo[i] if j == 0 else 0.0) + (g2[i, n2] * pb_hi[i]
+                                                            if j == n2 - 1 else 0.0)
+            c = c1[ip, j]
+            r -= c * (Fi if c > 0.0 else F[ip, j])
+            c = c1[i, j]
+            r += c * (F[im, j] if c > 0.0 else Fi)
+            c = c2[i, j + 1]
+            r -= c * (Fi if c > 0.0 else f_hi)
+            c = c2[i, j]
+            r += c * (f_lo if c > 0.0 else Fi)
+            r -= a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
+            b[i, j] = p[i, j] if fixed[i, j] >= 0 else r
 
 
 @jit
@@ -480,8 +486,8 @@ def pressure_span(p, floor):
 
 @jit
 def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
-               inv_dt, fixed, p_skip, supply_out, flows):
-    """Mass flows (kg/s) and the normalised residual of a solved field, in one pass.
+               inv_dt, fixed, p_skip, supply_out, flows, R, have_residual):
+    """Mass flows (kg/s) and the normalised residual of a solved field.
 
     flows[0] outflow through the j = 0 edge, flows[1] through the j = n2 edge,
     flows[2] storage rate of all cells, flows[3] sum of the free-cell residuals
@@ -490,7 +496,12 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     p <= p_skip are left out of flows[4] (the cavitated cells of the Swift-Stieber model,
     whose balance is an inequality).
     supply_out[k] <- mass flow fed into the film by supply feature k.
+    R (n1, n2): the free cells' residuals (kg/s) of p if ``have_residual`` (the full-film
+    solve has them from its linear residual), else scratch filled here by residual_field.
     """
+    if not have_residual:
+        residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
+                       inv_dt, fixed, R)
     n1, n2 = p.shape
     for k in range(supply_out.shape[0]):
         supply_out[k] = 0.0
@@ -509,22 +520,19 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
         for j in range(n2):
             st = a_st[i, j] * (F[i, j] * hdot[i, j] + h[i, j] * (F[i, j] - F_old[i, j]) * inv_dt)
             stor += st
-            r = cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
-                              a_st, h, hdot, F_old, inv_dt)
             k = fixed[i, j]
             if k >= 0:
-                supply_out[k] += r
+                supply_out[k] += cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi,
+                                               Fb_lo, Fb_hi, a_st, h, hdot, F_old, inv_dt)
                 continue
+            r = R[i, j]
             err += r
-            if p[i, j] > p_skip:
-                ar = abs(r)
-                if ar > rmax:
-                    rmax = ar
+            ar = abs(r) if p[i, j] > p_skip else 0.0
+            rmax = ar if ar > rmax else rmax
             sc = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
                   + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
                   + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
-            if sc > scale:
-                scale = sc
+            scale = sc if sc > scale else scale
     flows[0] = lo_out
     flows[1] = hi_out
     flows[2] = stor
