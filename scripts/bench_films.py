@@ -2,8 +2,13 @@
 
 Each timed call solves a state neighbouring the committed one (as in a time step: the
 journal moved by a small step along a whirl orbit), after committing the previous
-state. Prints medians over repeated calls and the first-call compile time (measured in a
-fresh process with an empty numba cache). A benchmark, not a test:
+state. Two tolerances: the one the bearing elements use inside time steps
+(ONLINE_FILM_TOLERANCE, 1e-7; run-up trajectories do not change between 1e-9 and 1e-6)
+and the films' own default (1e-9). The commit after each solve is timed separately: for
+the full-film models it may rebuild the frozen operator (once per time step, however
+many solves the step makes). Prints medians over repeated calls and the first-call
+compile time (measured in a fresh process with an empty numba cache). A benchmark, not a
+test:
 
     python scripts/bench_films.py [--repeat 200] [--json out.json]
 """
@@ -30,9 +35,11 @@ def case(model, n_circ, n_axial):
                           supply=(groove,))
 
 
-def time_model(model, n_circ, n_axial, repeat, step=1e-3):
-    """Median/quartile wall time (s) of warm-started solves along a whirl orbit."""
+def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
+    """Median/quartile wall time (s) of warm-started solves along a whirl orbit, median
+    iterations and median commit time (s)."""
     f = case(model, n_circ, n_axial)
+    f.tolerance = tol
     omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
     dt = step / whirl  # orbit advances by `step` rad per time step
     kin = f.kinematics(omega_journal=omega)
@@ -48,16 +55,19 @@ def time_model(model, n_circ, n_axial, repeat, step=1e-3):
         set_state(k * dt)
         f.solve_kin(kin, dt)
         f.commit()
-    times, iters = [], []
+    times, iters, commits = [], [], []
     for k in range(20, 20 + repeat):
         set_state(k * dt)
         t0 = time.perf_counter()
         out = f.solve_kin(kin, dt)
-        times.append(time.perf_counter() - t0)
+        t1 = time.perf_counter()
+        times.append(t1 - t0)
         iters.append(out[10])
         f.commit()
+        commits.append(time.perf_counter() - t1)
     t = np.array(times)
-    return np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.median(iters)
+    return (np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.median(iters),
+            np.median(commits))
 
 
 def compile_time():
@@ -81,15 +91,19 @@ def main():
     print(f"exudyn_hydro {exudyn_hydro.__version__}, numba {numba.__version__}, numpy "
           f"{np.__version__}, Python {platform.python_version()}, {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores")
+    from exudyn_hydro.elements._coupling import ONLINE_FILM_TOLERANCE
     rows = []
-    print(f"{'model':>16} {'grid':>7} {'median us':>10} {'IQR us':>15} {'iterations':>10}")
+    print(f"{'model':>16} {'grid':>7} {'tol':>6} {'median us':>10} {'IQR us':>15} "
+          f"{'iterations':>10} {'commit us':>10}")
     for n_circ, n_axial in ((64, 16), (128, 32)):
         for model in ("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"):
-            med, q1, q3, it = time_model(model, n_circ, n_axial, args.repeat)
-            rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", median_us=med * 1e6,
-                             q1_us=q1 * 1e6, q3_us=q3 * 1e6, iterations=it))
-            print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {med * 1e6:10.1f} "
-                  f"{q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.0f}")
+            for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
+                med, q1, q3, it, cm = time_model(model, n_circ, n_axial, args.repeat, tol)
+                rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", tol=tol,
+                                 median_us=med * 1e6, q1_us=q1 * 1e6, q3_us=q3 * 1e6,
+                                 iterations=it, commit_us=cm * 1e6))
+                print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {tol:6.0e} {med * 1e6:10.1f} "
+                      f"{q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.0f} {cm * 1e6:10.1f}")
     ct = compile_time()
     print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
     if args.json:

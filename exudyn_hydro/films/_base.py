@@ -6,6 +6,11 @@ import numpy as np
 from .. import constants as C
 from .._checks import check_open_unit
 from ..kernels import multigrid as MG
+from ..kernels.film_solve import freeze_operator
+
+#: Commits after which a frozen full-film operator is rebuilt even if the solves have not
+#: slowed down (its state drifts from the current one).
+FREEZE_MAX_AGE = 50
 
 
 class FilmConvergenceError(RuntimeError):
@@ -56,12 +61,23 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(1))
+                    np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(2))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
         self._n_commits = 0
+        self._freeze_age = 0
+        self._freeze_iters = 0
+        self._frozen = None     # copy of the frozen operator (the kernels use the workspace)
+        self._fell_back = False  # the last solve did not use the frozen operator
+        #: Freeze the full-film line factors and multigrid hierarchy at accepted time steps
+        #: and reuse them in the solves of the following steps (rebuilt when the accepted
+        #: solve needs more iterations than the fewest since the last rebuild, did not use
+        #: it -- the state moved too far, film_solve.FROZEN_FIT --, or after
+        #: FREEZE_MAX_AGE commits). Converged results are the same within the tolerance;
+        #: set False to build them in every solve.
+        self.freeze = True
         #: Extrapolate the warm start linearly in time from the last two accepted fields
         #: (smooth models, transient steps of similar size). Set False to start every
         #: step from the last accepted field itself.
@@ -71,6 +87,11 @@ class FilmHistory:
     def _check_status(self, kin):
         """Turn the kernel's status into a ValueError / FilmConvergenceError."""
         self._solved = True
+        self._fell_back = self._frozen is not None and self._ext[1] == 0.0
+        if self._fell_back:
+            # the solve fell back to an operator of its own state: put the frozen one back,
+            # so that every solve until the next commit starts from the same operator
+            self._restore_operator(self._frozen)
         o = self.out
         status = o[self._OUT_STATUS]
         if status < 0:
@@ -115,6 +136,48 @@ class FilmHistory:
         self._F_acc[:] = self._F
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
+        self._update_frozen_operator()
+
+    def _update_frozen_operator(self):
+        """Rebuild the frozen full-film operator from the accepted state when it is due."""
+        if self.model not in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
+            return
+        if not self.freeze:
+            self._ext[1] = 0.0
+            self._frozen = None
+            return
+        iters = int(self.out[self._OUT_ITER])
+        if (self._frozen is None or self._fell_back or self._freeze_age >= FREEZE_MAX_AGE
+                or iters > self._freeze_iters):
+            m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj = self._mg[:11]
+            freeze_operator(self._p, self._F, self._dF, self._g1, self._c1, self._g2,
+                            self._c2, self._a, self._h, self._hdot, self._prm[13],
+                            self._fixed, self._w1, m1, m2, off, first, ratio, A, wl, Li, Si,
+                            Lj)
+            self._frozen = self._copy_operator(self._frozen)
+            self._ext[1] = 1.0
+            self._freeze_age = 0
+            self._freeze_iters = 1 << 30
+        else:
+            self._freeze_age += 1
+            self._freeze_iters = min(self._freeze_iters, iters)
+
+    def _copy_operator(self, into=None):
+        """Copy of the workspace's line factors and multigrid hierarchy (into ``into``)."""
+        A, wl, wm, Li, Si, Lj = self._mg[5:11]
+        if into is None:
+            return {"A": A.copy(), "Li": Li.copy(), "Si": Si.copy(), "Lj": Lj.copy()}
+        for k, v in (("A", A), ("Li", Li), ("Si", Si), ("Lj", Lj)):
+            into[k][...] = v
+        return into
+
+    def _restore_operator(self, op):
+        A, wl, wm, Li, Si, Lj = self._mg[5:11]
+        A[...] = op["A"]
+        Li[...] = op["Li"]
+        Si[...] = op["Si"]
+        Lj[...] = op["Lj"]
+        self._ext[1] = 1.0
 
     def reset(self):
         """Forget the history: ambient pressure (supply pressure in feeds), full film."""
@@ -125,12 +188,24 @@ class FilmHistory:
         if self.model == C.Cavitation.TWO_PHASE:
             self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
         self._n_commits = 0
+        self._ext[1] = 0.0
+        self._frozen = None
 
     def get_state(self):
         """Copy of the committed film state (pressure, fraction, temperature, history)."""
         return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
                 "temperature": self._T.copy(), "pressure_previous": self._p_prev.copy(),
-                "dt_accepted": self._dt_accepted, "n_commits": self._n_commits}
+                "dt_accepted": self._dt_accepted, "n_commits": self._n_commits,
+                "operator": self._operator_state()}
+
+    def _operator_state(self):
+        """Copy of the frozen full-film operator (None if there is none): a resumed run
+        then solves with the same operator as the uninterrupted one."""
+        if self._frozen is None:
+            return None
+        op = {k: v.copy() for k, v in self._frozen.items()}
+        op.update(age=self._freeze_age, iterations=self._freeze_iters)
+        return op
 
     def set_state(self, state):
         """Restore a state returned by ``get_state`` (checkpoint / resume)."""
@@ -140,6 +215,14 @@ class FilmHistory:
         self._p_prev[:] = state.get("pressure_previous", state["pressure"])
         self._dt_accepted = float(state.get("dt_accepted", float("inf")))
         self._n_commits = int(state.get("n_commits", 0))
+        op = state.get("operator")
+        self._ext[1] = 0.0
+        self._frozen = None
+        if op is not None:
+            self._restore_operator(op)
+            self._frozen = self._copy_operator()
+            self._freeze_age = int(op["age"])
+            self._freeze_iters = int(op["iterations"])
 
     @property
     def pressure(self):

@@ -13,6 +13,7 @@ Common part of the parameter vector ``prm`` (film kernels append their own entri
 """
 from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
+                       own_slope_field,
                        linear_residual_field, pressure_span, update_fraction_field,
                        mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
@@ -27,6 +28,16 @@ TWO_PHASE_STALL = 1000
 TWO_PHASE_NO_PROGRESS = 100
 #: Restarts with the relaxation halved each time before a two-phase solve gives up.
 TWO_PHASE_RETRIES = 3
+#: Iterations allowed to a full-film solve with the operator frozen at an earlier accepted
+#: state before it is restarted with an operator built for its own state (warm solves
+#: take 2-7 iterations with either; a frozen operator that no longer fits converges slowly).
+FROZEN_MAX_ITER = 40
+#: Largest relative change of a face conductance (rho h^3 / 12 eta) since the operator was
+#: frozen for which it still serves: the iteration error then contracts by about the line
+#: and multigrid factor plus 0.2 / 0.8 per iteration, so that the update-based stopping
+#: test stays a bound on the error. Beyond it (a jump of the state, a gap closing) a
+#: slowly contracting iteration would take small updates for convergence.
+FROZEN_FIT = 0.2
 
 
 @jit
@@ -47,12 +58,14 @@ def _filled_set_changed(F, snap):
 def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                  F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
                  max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc,
-                 over):
+                 over, frozen):
     """Iterate line sweeps + multigrid corrections to convergence (full film or two-phase).
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
-    coarse operators are built once per solve, and R doubles as the scratch of the
-    zebra line solves (reynolds.sweep_linear). The two-phase Jacobian changes with F(p):
+    coarse operators are built once per solve -- or, ``frozen``, taken as they are
+    (freeze_operator built them at an earlier accepted state: the sweeps and the coarse
+    correction act on the current residual, so they still converge to this A p = b) --
+    and R doubles as the scratch of the zebra line solves (reynolds.sweep_linear). The two-phase Jacobian changes with F(p):
     the line-Newton matrices are assembled at every sweep (reynolds.sweep_lines, with
     Li, Lj as its scratch) and the coarse operators are rebuilt when the filled set changed.
     m1 ... wm: multigrid level hierarchy (multigrid.py; m1 empty: no coarse correction);
@@ -65,12 +78,15 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
-    if not two_phase:
-        factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
+    if two_phase:
+        own_slope_field(c1, c2, a_st, h, hdot, inv_dt, Li[3])
+    else:
+        if not frozen:
+            factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
+            build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
+                         nl, m1, m2, off, first, ratio, A, wl)
         linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                       F_old, inv_dt, fixed, bsrc)
-        build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
-                     nl, m1, m2, off, first, ratio, A, wl)
     it = 0
     rel = 1.0
     floor = 1.0
@@ -125,19 +141,46 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
 
 
 @jit
-def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, two_phase):
+def _frozen_fits(g1, g2, fixed, Li, Lj):
+    """True if every free cell's face conductances are within FROZEN_FIT of the frozen
+    ones, which the frozen line factors keep as their off-diagonals (-Li[0], -Lj[0])."""
+    n1, n2 = g1.shape
+    lo_i = Li[0]
+    lo_j = Lj[0]
+    for i in range(n1):
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                continue
+            gf = -lo_i[i, j]
+            if abs(g1[i, j] - gf) > FROZEN_FIT * gf:
+                return False
+            if j > 0:
+                gf = -lo_j[i, j]
+                if abs(g2[i, j] - gf) > FROZEN_FIT * gf:
+                    return False
+    return True
+
+
+@jit
+def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, two_phase, p_floor):
     """Trial field from the accepted one: p = p_acc + e (p_acc - p_prev), supply cells at
     their pressure, F = F_acc (two-phase: a negative extrapolated pressure is replaced by
-    half the accepted one)."""
+    half the accepted one). p_floor > -inf (the complementarity models' cavitation
+    pressure): only cells pressurised in both accepted fields are extrapolated, and not
+    below p_floor, so the trial's cavitated set is the accepted one."""
     n1, n2 = p.shape
     for i in range(n1):
         for j in range(n2):
             if fixed[i, j] >= 0:
                 p[i, j] = pfix[i, j]
             else:
-                p[i, j] = p_acc[i, j] + e * (p_acc[i, j] - p_prev[i, j])
-                if p[i, j] < 0.0 and two_phase:
-                    p[i, j] = 0.5 * p_acc[i, j]
+                pa = p_acc[i, j]
+                pp = p_prev[i, j]
+                ee = e if (pa > p_floor and pp > p_floor) else 0.0
+                pn = pa + ee * (pa - pp)
+                p[i, j] = pn if pn > p_floor else p_floor
+                if pn < 0.0 and two_phase:
+                    p[i, j] = 0.5 * pa
             F[i, j] = F_acc[i, j]
             dF[i, j] = 0.0
 
@@ -159,6 +202,9 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     (not over-) corrected multigrid: the result stays a function of the state alone.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
+    ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
+    frozen at the last accepted state (freeze_operator) and serve as they are; a solve
+    that has to build its own clears the flag.
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
     j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
     flow fed by supply feature k (kg/s).
@@ -166,8 +212,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     n1, n2 = p.shape
     model = int(prm[7])
     e = ext[0]
-    if model == MODEL_REYNOLDS or model == MODEL_JFO:
-        e = 0.0   # the active set must start from an accepted, consistent state
+    # the complementarity models keep the accepted cavitated set (see _warm_start)
+    p_floor = prm[2] if (model == MODEL_REYNOLDS or model == MODEL_JFO) else -1e300
     for i in range(n1):
         if not open_lo:
             g2[i, 0] = 0.0
@@ -175,7 +221,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         if not open_hi:
             g2[i, n2] = 0.0
             c2[i, n2] = 0.0
-    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, model == MODEL_TWO_PHASE)
+    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, model == MODEL_TWO_PHASE,
+                p_floor)
     inv_dt = prm[13]
     tol = prm[11]
     max_iter = int(prm[12])
@@ -187,7 +234,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         for attempt in range(TWO_PHASE_RETRIES + 1):
             if attempt > 0:       # restart from the same warm start, relaxation halved
                 omega *= 0.5
-                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, True)
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, True, p_floor)
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
@@ -195,7 +242,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
                                  h, hdot, F_acc, inv_dt, fixed, True, T, prm[3], prm[4],
                                  prm[5], prm[6], omega, tol, lim, w1, w2, stats, m1, m2, off,
-                                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, OVER)
+                                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, OVER, False)
             total += stats[0]
             # restart only a diverged or stalled solve, not one that used up max_iter
             if stats[3] == 1.0 or not (early or lim < max_iter):
@@ -207,20 +254,33 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                               prm[10], prm[8], tol, max_iter, T, w1, w2, stats, Li, Si,
                               Lj, m1, m2, off, first, ratio, A, wl, wm, R)
     else:
-        early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                             hdot, F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8],
-                             tol, max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm,
-                             Li, Si, Lj, R, bsrc, OVER)
-        if early:
-            # the over-corrected multigrid diverged (seen on semi-coarsened grids, e.g. an
-            # odd radial count): once more from the warm start with the plain correction
-            used = stats[0]
-            _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, False)
-            solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                         F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0, prm[8], tol,
-                         max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si,
-                         Lj, R, bsrc, 1.0)
-            stats[0] += used
+        # attempts: the frozen operator (if any, with at most FROZEN_MAX_ITER iterations),
+        # then one built for this state, then that with the plain (not over-) correction:
+        # the over-corrected multigrid diverges on some semi-coarsened grids (an odd radial
+        # count); each restarts from the same warm start
+        frozen = ext[1] != 0.0 and _frozen_fits(g1, g2, fixed, Li, Lj)
+        used = 0.0
+        for attempt in range(3):
+            if attempt == 0 and not frozen:
+                continue
+            if attempt > 0:
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, False, p_floor)
+            lim = max_iter
+            if attempt == 0 and lim > FROZEN_MAX_ITER:
+                lim = FROZEN_MAX_ITER
+            over = 1.0 if attempt == 2 else OVER
+            use_frozen = attempt == 0
+            early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
+                                 h, hdot, F_acc, inv_dt, fixed, False, T, 0.0, 0.0, 1.0, 1.0,
+                                 prm[8], tol, lim, w1, w2, stats, m1, m2, off, first, ratio, A,
+                                 wl, wm, Li, Si, Lj, R, bsrc, over, use_frozen)
+            used += stats[0]
+            if attempt > 0:
+                # the workspace now holds this state's operator, not the frozen one
+                ext[1] = 0.0
+            if stats[3] == 1.0 or not (early or lim < max_iter):
+                break
+        stats[0] = used
     p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
     full_film = model != MODEL_TWO_PHASE and model != MODEL_REYNOLDS and model != MODEL_JFO
     if full_film:
@@ -229,3 +289,13 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
                inv_dt, fixed, p_skip, supply_out, flows, R, full_film)
     stats[2] = flows[4]
+
+
+@jit
+def freeze_operator(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, w1, m1, m2, off,
+                    first, ratio, A, wl, Li, Si, Lj):
+    """Factor the full-film line matrices and build the multigrid hierarchy of the current
+    (accepted) face coefficients, for the full-film solves of the following time steps."""
+    factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
+    build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
+                 m1.shape[0], m1, m2, off, first, ratio, A, wl)

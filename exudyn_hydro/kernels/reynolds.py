@@ -104,6 +104,16 @@ def _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt):
 
 
 @jit
+def own_slope_field(c1, c2, a_st, h, hdot, inv_dt, K):
+    """K <- _own_slope_coefficient of every cell (kg/s): fixed during a solve, so the
+    two-phase line sweeps read it instead of re-deriving it from the upwind signs."""
+    n1, n2 = K.shape
+    for i in range(n1):
+        for j in range(n2):
+            K[i, j] = _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+
+
+@jit
 def _sum_conductance(i, j, g1, g2):
     n1 = g1.shape[0]
     ip = i + 1 if i < n1 - 1 else 0
@@ -137,7 +147,8 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
     other colour, so they are assembled and eliminated in lockstep (inner loops across
     lines): one line alone is a chain of dependent divisions (~30 cycles per row),
     independent lines overlap. Li (4, n1, n2) and Lj (3, n1, n2) are scratch here
-    (elimination factors, right-hand sides and the Sherman-Morrison vector), w2 (8, n2).
+    (elimination factors, right-hand sides and the Sherman-Morrison vector), w2 (8, n2);
+    two-phase: Li[3] holds own_slope_field on entry (read only).
     Cells with fixed >= 0 are held (identity rows).
     """
     n1, n2 = p.shape
@@ -145,6 +156,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
     cp = Li[0]
     x = Li[1]
     z = Li[2]
+    Ks = Li[3]
     gam = w2[0]
     alp = w2[1]
     fac = w2[2]
@@ -166,8 +178,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
                     ll = -g1[i, j]
                     uu = -g1[ip, j]
                     if two_phase:
-                        dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot,
-                                                                inv_dt)
+                        dd += dF[i, j] * Ks[i, j]
                         cw = c1[i, j]
                         ce = c1[ip, j]
                         ll -= cw * dF[im, j] if cw > 0.0 else 0.0
@@ -224,8 +235,7 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
                     ll = -g2[i, j] if j > 0 else 0.0
                     uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
                     if two_phase:
-                        dd += dF[i, j] * _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot,
-                                                                inv_dt)
+                        dd += dF[i, j] * Ks[i, j]
                         jm = j - 1 if j > 0 else 0
                         jp = j + 1 if j < n2 - 1 else n2 - 1
                         cs = c2[i, j]
@@ -399,9 +409,11 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
     then of odd i. Lines of one colour couple only to lines of the other colour, so they
     are independent: they are solved in lockstep (inner loops across lines), which hides
     the latency of the Thomas recurrences (one line alone runs at ~20 cycles per row).
-    Each line is solved for the new pressures directly, the couplings to the other lines
-    moved to the right-hand side. w2: (8, n2), S: (n1, n2) scratch. With an odd number of lines
-    around the circumference lines 0 and n1-1 share a colour (a Jacobi pair at the seam).
+    Each line is corrected by its factored line matrix applied to the current residual
+    b - A p: with the factors of this A that is the exact line solve; with factors frozen
+    at an earlier state (film_solve.freeze_operator) an approximate one whose fixed point
+    is still A p = b. w2: (8, n2), S: (n1, n2) scratch. With an odd number of lines around
+    the circumference lines 0 and n1-1 share a colour (a Jacobi pair at the seam).
     """
     n1, n2 = p.shape
     big = 0.0
@@ -415,12 +427,17 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
         # contiguous and vectorisable, and only colour c is applied (measured ~15 % faster
         # than eliminating the lanes of one colour alone)
         for i in range(n1):
+            im = i - 1 if i > 0 else n1 - 1
+            ip = i + 1 if i < n1 - 1 else 0
             for j in range(n2):
                 jm = j - 1 if j > 0 else 0
                 jp = j + 1 if j < n2 - 1 else n2 - 1
-                r = (b[i, j] + (g2[i, j] * p[i, jm] if j > 0 else 0.0)
-                     + (g2[i, j + 1] * p[i, jp] if j < n2 - 1 else 0.0))
-                S[i, j] = p[i, j] if fixed[i, j] >= 0 else r
+                gs = g2[i, j]
+                gn = g2[i, j + 1]
+                r = (b[i, j] - (g1[i, j] + g1[ip, j] + gs + gn) * p[i, j]
+                     + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
+                     + (gs * p[i, jm] if j > 0 else 0.0) + (gn * p[i, jp] if j < n2 - 1 else 0.0))
+                S[i, j] = 0.0 if fixed[i, j] >= 0 else r
         for j in range(n2):
             S[0, j] = S[0, j] * ib[0, j]
         for i in range(1, n1):
@@ -433,33 +450,36 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
             fac[j] = (S[0, j] + Si[j, 0] * S[n1 - 1, j]) * Si[j, 1]   # Sherman-Morrison
         for i in range(n1):
             for j in range(c, n2, 2):
-                x = S[i, j] - fac[j] * z[i, j]
-                d = 0.0 if fixed[i, j] >= 0 else omega * (x - p[i, j])
+                d = 0.0 if fixed[i, j] >= 0 else omega * (S[i, j] - fac[j] * z[i, j])
                 p[i, j] += d
                 d = abs(d)
-                if d > big:
-                    big = d
+                big = d if d > big else big
     lo = Lj[0]
     cp = Lj[1]
     ib = Lj[2]
     for c in range(2):
         for j in range(n2):
+            jm = j - 1 if j > 0 else 0
+            jp = j + 1 if j < n2 - 1 else n2 - 1
             for i in range(c, n1, 2):
                 im = i - 1 if i > 0 else n1 - 1
                 ip = i + 1 if i < n1 - 1 else 0
-                r = b[i, j] + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
-                r = p[i, j] if fixed[i, j] >= 0 else r
+                gs = g2[i, j]
+                gn = g2[i, j + 1]
+                r = (b[i, j] - (g1[i, j] + g1[ip, j] + gs + gn) * p[i, j]
+                     + g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
+                     + (gs * p[i, jm] if j > 0 else 0.0) + (gn * p[i, jp] if j < n2 - 1 else 0.0))
+                r = 0.0 if fixed[i, j] >= 0 else r
                 S[i, j] = (r - lo[i, j] * S[i, j - 1]) * ib[i, j] if j > 0 else r * ib[i, 0]
         for j in range(n2 - 2, -1, -1):
             for i in range(c, n1, 2):
                 S[i, j] -= cp[i, j] * S[i, j + 1]
         for i in range(c, n1, 2):
             for j in range(n2):
-                d = 0.0 if fixed[i, j] >= 0 else omega * (S[i, j] - p[i, j])
+                d = 0.0 if fixed[i, j] >= 0 else omega * S[i, j]
                 p[i, j] += d
                 d = abs(d)
-                if d > big:
-                    big = d
+                big = d if d > big else big
     return big
 
 
