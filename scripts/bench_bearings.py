@@ -40,7 +40,12 @@ def _versions():
             "python": sys.version.split()[0], "cpu": platform.processor() or platform.machine()}
 
 
-def build_jeffcott(grid, omega=600.0):
+def _tol(film_tol):
+    """filmTolerance keyword of the Create* calls (None: the elements' default)."""
+    return {} if film_tol is None else {"filmTolerance": film_tol}
+
+
+def build_jeffcott(grid, omega=600.0, film_tol=None):
     import exudyn as exu
     import exudyn_hydro as eh
     from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed
@@ -64,11 +69,11 @@ def build_jeffcott(grid, omega=600.0):
     bs = [CreateJournalBearing(mbs, it, s, eh.JournalFilm(geo, lub, n_circ=grid[0],
                                                           n_axial=grid[1],
                                                           cavitation="two-phase"),
-                               name=f"brg{s}")["bearing"] for s in (0, 2)]
+                               name=f"brg{s}", **_tol(film_tol))["bearing"] for s in (0, 2)]
     return SC, mbs, it, bs
 
 
-def build_sfr(grid, omega=3000.0):
+def build_sfr(grid, omega=3000.0, film_tol=None):
     import exudyn as exu
     import exudyn_hydro as eh
     from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm, DoubleActingThrustBearing
@@ -101,18 +106,19 @@ def build_sfr(grid, omega=3000.0):
                             supply=(groove,))
         bs.append(CreateSemiFloatingRingBearing(
             mbs, it, st, fi, fo, ringMass=0.01, ringInertia=2e-7,
-            initialRingPosition=(0.0, -go.clearance), name=f"sfr{k}")["bearing"])
+            initialRingPosition=(0.0, -go.clearance), name=f"sfr{k}",
+            **_tol(film_tol))["bearing"])
     tb = DoubleActingThrustBearing(
         ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6),
         ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6), 30e-6)
-    bs.append(CreateThrustBearing(mbs, it, 1, tb)["bearing"])
+    bs.append(CreateThrustBearing(mbs, it, 1, tb, **_tol(film_tol))["bearing"])
     return SC, mbs, it, bs
 
 
-def run_case(build, grid, steps, step_size, warmup, newton=None):
+def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None):
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
     from exudyn_hydro.runup import default_absolute_tolerance, RunUpSettings
-    SC, mbs, it, bs = build(grid)
+    SC, mbs, it, bs = build(grid, film_tol=film_tol)
     model = it["model"]
     stamps, snap = [], {}
 
@@ -167,6 +173,8 @@ def main():
                          "1e-5 x the weight")
     ap.add_argument("--fd", choices=("central", "forward"), default="forward",
                     help="finite-difference scheme of the film Jacobians")
+    ap.add_argument("--film-tol", type=float, default=None,
+                    help="filmTolerance of the bearings (default: ONLINE_FILM_TOLERANCE)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     from exudyn_hydro.elements._coupling import Coupling
@@ -174,12 +182,13 @@ def main():
     newton = {k: v for k, v in (("maxModifiedNewtonIterations", a.max_mod),
                                  ("newtonTolerance", a.rtol),
                                  ("absoluteTolerance", a.atol)) if v is not None}
-    res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton}
+    res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton,
+           "film_tol": a.film_tol}
     cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
             continue
-        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton)
+        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol)
         res[name] = r
         print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
               f"{r['film_evaluations_per_step']:.2f} film evals/step "

@@ -2,7 +2,10 @@
 
 Each timed call solves a state neighbouring the committed one (as in a time step: the
 journal moved by a small step along a whirl orbit), after committing the previous
-state. Two tolerances: the one the bearing elements use inside time steps
+state. Two orbit steps: 1e-3 rad (a nearby state) and 0.1 rad, what a time step of the
+run-ups moves the orbit (50 steps per revolution at the end speed: 0.126 rad of the 1X
+orbit, ~0.06 rad of a half-frequency whirl) -- there the warm start is farther off and
+solves take several times the iterations. Two tolerances: the one the bearing elements use inside time steps
 (ONLINE_FILM_TOLERANCE, 1e-7; run-up trajectories do not change between 1e-9 and 1e-6)
 and the films' own default (1e-9). The commit after each solve is timed separately: for
 the full-film models it may rebuild the frozen operator (once per time step, however
@@ -10,7 +13,7 @@ many solves the step makes). Prints medians over repeated calls and the first-ca
 compile time (measured in a fresh process with an empty numba cache). A benchmark, not a
 test:
 
-    python scripts/bench_films.py [--repeat 200] [--json out.json]
+    python scripts/bench_films.py [--repeat 200] [--orbit-step 1e-3 0.1] [--json out.json]
 """
 import argparse
 import json
@@ -36,8 +39,8 @@ def case(model, n_circ, n_axial):
 
 
 def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
-    """Median/quartile wall time (s) of warm-started solves along a whirl orbit, median
-    iterations and median commit time (s)."""
+    """Median/quartile wall time (s) of warm-started solves along a whirl orbit, mean
+    iterations and median commit time (s). ``step``: orbit angle per time step (rad)."""
     f = case(model, n_circ, n_axial)
     f.tolerance = tol
     omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
@@ -66,7 +69,7 @@ def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
         f.commit()
         commits.append(time.perf_counter() - t1)
     t = np.array(times)
-    return (np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.median(iters),
+    return (np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.mean(iters),
             np.median(commits))
 
 
@@ -84,6 +87,8 @@ def compile_time():
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--orbit-step", type=float, nargs="+", default=(1e-3, 0.1),
+                    help="orbit angle per time step (rad)")
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
     import numba
@@ -93,17 +98,20 @@ def main():
           f"{os.cpu_count()} cores")
     from exudyn_hydro.elements._coupling import ONLINE_FILM_TOLERANCE
     rows = []
-    print(f"{'model':>16} {'grid':>7} {'tol':>6} {'median us':>10} {'IQR us':>15} "
-          f"{'iterations':>10} {'commit us':>10}")
+    print(f"{'model':>16} {'grid':>7} {'step':>6} {'tol':>6} {'median us':>10} "
+          f"{'IQR us':>15} {'iterations':>10} {'commit us':>10}")
     for n_circ, n_axial in ((64, 16), (128, 32)):
         for model in ("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"):
-            for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
-                med, q1, q3, it, cm = time_model(model, n_circ, n_axial, args.repeat, tol)
-                rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", tol=tol,
-                                 median_us=med * 1e6, q1_us=q1 * 1e6, q3_us=q3 * 1e6,
-                                 iterations=it, commit_us=cm * 1e6))
-                print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {tol:6.0e} {med * 1e6:10.1f} "
-                      f"{q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.0f} {cm * 1e6:10.1f}")
+            for step in args.orbit_step:
+                for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
+                    med, q1, q3, it, cm = time_model(model, n_circ, n_axial, args.repeat,
+                                                     tol, step)
+                    rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", tol=tol,
+                                     orbit_step=step, median_us=med * 1e6, q1_us=q1 * 1e6,
+                                     q3_us=q3 * 1e6, iterations=it, commit_us=cm * 1e6))
+                    print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {step:6.0e} {tol:6.0e} "
+                          f"{med * 1e6:10.1f} {q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.1f} "
+                          f"{cm * 1e6:10.1f}")
     ct = compile_time()
     print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
     if args.json:

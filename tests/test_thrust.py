@@ -486,3 +486,30 @@ def test_full_film_multigrid_divergence_restarts_with_plain_correction():
                        cavitation="none")
         forces[n_r] = f.solve(z=15e-6, vz=-1e-3).force       # raises if not converged
     assert forces[17] == pytest.approx(forces[16], rel=5e-3)
+
+
+# ------------------------------------------------------------------ speed paths
+@pytest.mark.parametrize("radial, angular", [("nodes", "uniform"), ("cells", "aligned")])
+def test_fast_coefficients_identical(radial, angular):
+    """The radius-inner coefficient assembly gives the reference kernel's coefficients to
+    the last bit (same operations in the same order), with tilt, squeeze and feeds."""
+    from exudyn_hydro.kernels import thrust_gap as TG
+    g = ThrustPadGeometry(8, 6e-3, 12e-3, deg(9), 100e-6, deg(27), 20e-6, deg(9),
+                          feed_width=deg(4.5), feed_radii=(6e-3, 8e-3))
+    f = ThrustFilm(g, DEFAULT_OIL, clearance=15e-6, n_phi=12, n_r=11, radial=radial,
+                   angular=angular, supply_pressure=3e5)
+    f.set_temperature(np.linspace(330.0, 390.0, f.n_phi * f.n_r).reshape(f.n_phi, f.n_r))
+    kin = f.kinematics(z=12e-6, tilt_x=3e-4, tilt_y=-2e-4, vz=1e-3, wx=0.3, wy=-0.2,
+                       omega_runner=1500.0, omega_carrier=20.0)
+    res = []
+    for fast in (False, True):
+        arrs = [np.zeros_like(a) for a in (f._g1, f._c1, f._g2, f._c2, f._a, f._h, f._hdot)]
+        args = (kin, f._prm[0], f._prm[17], True, f.dphi, f.r, f.r_faces, f._redge, f._qa,
+                f._nqa, f._qb, f._nqb, f._qc, f._nqc, f._fmode, f._gmul2, f._eta, *arrs)
+        if fast:
+            hmin = TG.thrust_coefficients_fast(*args, np.zeros((TG.COEF_ROWS, f.n_r + 1)))
+        else:
+            hmin = TG.thrust_coefficients(*args)
+        res.append([hmin] + arrs)
+    for a, b in zip(*res):
+        assert np.array_equal(a, b)

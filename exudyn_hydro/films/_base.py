@@ -23,6 +23,26 @@ class FilmConvergenceError(RuntimeError):
         self.iterations = iterations
 
 
+def extrapolation_weights(order, n_commits, dt, h1, h2):
+    """(c1, c2) of the warm start p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2).
+
+    Lagrange extrapolation to t_n + dt from the accepted fields at t_n, t_n - h1 and
+    t_n - h1 - h2 (s) of the given polynomial order (2, 1, or 0: none), lowered to what
+    the history holds; none where a step is infinite (steady) or where dt is more than
+    twice the last step (a guess, not an extrapolation). Equal steps: (2, -1) at order 2,
+    (1, 0) at order 1.
+    """
+    inf = float("inf")
+    order = min(order, n_commits - 1)
+    if order < 1 or dt == inf or h1 == inf or dt > 2.0 * h1:
+        return 0.0, 0.0
+    if order < 2 or h2 == inf or h2 > 2.0 * h1 or h1 > 2.0 * h2:
+        return dt / h1, 0.0
+    l1 = -dt * (dt + h1 + h2) / (h1 * h2)
+    l2 = dt * (dt + h1) / ((h1 + h2) * h2)
+    return -(l1 + l2), -l2
+
+
 class FilmHistory:
     """Mixin for film solvers: trial field (p, F) vs accepted field (p_acc, F_acc).
 
@@ -61,11 +81,12 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros(shape), np.zeros(2))
+                    np.zeros(shape), np.zeros(shape), np.zeros((2, n1, n2)), np.zeros(4))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
+        self._dt_before = float("inf")     # the accepted step before that one
         self._n_commits = 0
         self._freeze_age = 0
         self._freeze_iters = 0
@@ -78,9 +99,15 @@ class FilmHistory:
         #: FREEZE_MAX_AGE commits). Converged results are the same within the tolerance;
         #: set False to build them in every solve.
         self.freeze = True
-        #: Extrapolate the warm start linearly in time from the last two accepted fields
-        #: (smooth models, transient steps of similar size). Set False to start every
-        #: step from the last accepted field itself.
+        #: Extrapolate the warm start in time from the last accepted fields (transient
+        #: steps of similar size): polynomial order 2 (three fields), 1, or 0 / False (start
+        #: every step from the last accepted field itself); True: order 2, but 1 for the
+        #: two-phase model. Iterations per solve at tol 1e-7 along a whirl orbit of a 64x16
+        #: film, orbit steps 1e-3 / 1e-2 / 0.06 / 0.126 rad (scripts/bench_films.py
+        #: --orbit-step): half-Sommerfeld 2.0 / 5.4 / 7.8 / 8.9 with order 1, 1.3 / 3.0 /
+        #: 6.6 / 7.9 with order 2; JFO 2.2 / 4.8 / 7.6 / 11.4 and 2.3 / 4.4 / 7.4 / 10.3;
+        #: two-phase 2.3 / 5.7 / 11.4 / 17.5 and 1.9 / 6.2 / 13.6 / 17.6 (the quadratic
+        #: overshoots across the saturation kink of F(p)).
         self.extrapolate = True
         self._solved = False
 
@@ -109,13 +136,11 @@ class FilmHistory:
         """Set 1/dt and the warm-start extrapolation factor of the next solve."""
         self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
         self._dt_trial = dt
-        e = 0.0
-        if (self.extrapolate and self._n_commits >= 2 and dt != float("inf")
-                and self._dt_accepted != float("inf")):
-            e = dt / self._dt_accepted
-            if e > 2.0:   # a much larger step than the last one: extrapolation is a guess
-                e = 0.0
-        self._ext[0] = e
+        order = self.extrapolate
+        if order is True:
+            order = 1 if self.model == C.Cavitation.TWO_PHASE else 2
+        self._ext[0], self._ext[2] = extrapolation_weights(
+            int(order), self._n_commits, dt, self._dt_accepted, self._dt_before)
 
     @property
     def tolerance(self):
@@ -131,9 +156,11 @@ class FilmHistory:
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
-        self._p_prev[:] = self._p_acc
+        self._p_prev[1] = self._p_prev[0]
+        self._p_prev[0] = self._p_acc
         self._p_acc[:] = self._p
         self._F_acc[:] = self._F
+        self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
         self._update_frozen_operator()
@@ -194,8 +221,9 @@ class FilmHistory:
     def get_state(self):
         """Copy of the committed film state (pressure, fraction, temperature, history)."""
         return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
-                "temperature": self._T.copy(), "pressure_previous": self._p_prev.copy(),
-                "dt_accepted": self._dt_accepted, "n_commits": self._n_commits,
+                "temperature": self._T.copy(), "pressure_previous": self._p_prev[0].copy(),
+                "pressure_before": self._p_prev[1].copy(), "dt_accepted": self._dt_accepted,
+                "dt_before": self._dt_before, "n_commits": self._n_commits,
                 "operator": self._operator_state()}
 
     def _operator_state(self):
@@ -212,8 +240,10 @@ class FilmHistory:
         self._p_acc[:] = state["pressure"]
         self._F_acc[:] = state["fraction"]
         self.set_temperature(state["temperature"])
-        self._p_prev[:] = state.get("pressure_previous", state["pressure"])
+        self._p_prev[0] = state.get("pressure_previous", state["pressure"])
+        self._p_prev[1] = state.get("pressure_before", self._p_prev[0])
         self._dt_accepted = float(state.get("dt_accepted", float("inf")))
+        self._dt_before = float(state.get("dt_before", float("inf")))
         self._n_commits = int(state.get("n_commits", 0))
         op = state.get("operator")
         self._ext[1] = 0.0

@@ -31,6 +31,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step
+from ..kernels.thrust_gap import COEF_ROWS
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
 
@@ -529,6 +530,7 @@ class ThrustFilm(FilmHistory):
         self._prm = p
 
         self._allocate_workspace(n1, n2, self.n_feeds, K.OUT_SIZE)
+        self._cscr = np.zeros((COEF_ROWS, n2 + 1))   # scratch of the coefficient assembly
         self.set_temperature(T0)
         self.reset()
 
@@ -583,7 +585,8 @@ class ThrustFilm(FilmHistory):
                     self._F, self._dF,
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                     self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
-                    self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out, *self._mg)
+                    self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out, *self._mg,
+                    self._cscr)
         self._check_status(kin)
         return self.out
 

@@ -162,22 +162,29 @@ def _frozen_fits(g1, g2, fixed, Li, Lj):
 
 
 @jit
-def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, two_phase, p_floor):
-    """Trial field from the accepted one: p = p_acc + e (p_acc - p_prev), supply cells at
-    their pressure, F = F_acc (two-phase: a negative extrapolated pressure is replaced by
-    half the accepted one). p_floor > -inf (the complementarity models' cavitation
-    pressure): only cells pressurised in both accepted fields are extrapolated, and not
-    below p_floor, so the trial's cavitated set is the accepted one."""
+def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor):
+    """Trial field from the accepted ones, extrapolated in time:
+    p = p_acc + ext[0] (p_acc - p_prev[0]) + ext[2] (p_prev[0] - p_prev[1]) (p_prev[0], [1]:
+    the fields accepted one and two steps earlier; ext from FilmHistory._prepare_step),
+    supply cells at their pressure, F = F_acc (two-phase: a negative extrapolated pressure
+    is replaced by half the accepted one). p_floor > -inf (the complementarity models'
+    cavitation pressure): only cells pressurised in all three accepted fields are
+    extrapolated, and not below p_floor, so the trial's cavitated set is the accepted one."""
     n1, n2 = p.shape
+    c1 = ext[0]
+    c2 = ext[2]
+    p1 = p_prev[0]
+    p2 = p_prev[1]
     for i in range(n1):
         for j in range(n2):
             if fixed[i, j] >= 0:
                 p[i, j] = pfix[i, j]
             else:
                 pa = p_acc[i, j]
-                pp = p_prev[i, j]
-                ee = e if (pa > p_floor and pp > p_floor) else 0.0
-                pn = pa + ee * (pa - pp)
+                pb = p1[i, j]
+                pc = p2[i, j]
+                on = pa > p_floor and pb > p_floor and pc > p_floor
+                pn = pa + ((c1 * (pa - pb) + c2 * (pb - pc)) if on else 0.0)
                 p[i, j] = pn if pn > p_floor else p_floor
                 if pn < 0.0 and two_phase:
                     p[i, j] = 0.5 * pa
@@ -191,10 +198,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
     """Warm start, solve and balance one film in place.
 
-    The trial field starts from the accepted one, extrapolated linearly in time for the
-    smooth models when ext[0] = dt / dt_previous > 0:  p = p_acc + ext (p_acc - p_prev),
-    p_prev being the field accepted one step earlier. It depends on the accepted history
-    and dt only, so every trial of one time step still starts from the same field. A
+    The trial field starts from the accepted one, extrapolated in time from the last
+    three accepted fields (_warm_start; ext[0] = ext[2] = 0: no extrapolation). It depends
+    on the accepted history and dt only, so every trial of one time step still starts
+    from the same field. A
     two-phase solve that diverges (the update grows 1000-fold over its best) or stalls
     (no halving of the best update in TWO_PHASE_NO_PROGRESS iterations, or more than
     TWO_PHASE_STALL in all) restarts from that same field with half the relaxation,
@@ -211,7 +218,6 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     """
     n1, n2 = p.shape
     model = int(prm[7])
-    e = ext[0]
     # the complementarity models keep the accepted cavitated set (see _warm_start)
     p_floor = prm[2] if (model == MODEL_REYNOLDS or model == MODEL_JFO) else -1e300
     for i in range(n1):
@@ -221,7 +227,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         if not open_hi:
             g2[i, n2] = 0.0
             c2[i, n2] = 0.0
-    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, model == MODEL_TWO_PHASE,
+    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, model == MODEL_TWO_PHASE,
                 p_floor)
     inv_dt = prm[13]
     tol = prm[11]
@@ -234,7 +240,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         for attempt in range(TWO_PHASE_RETRIES + 1):
             if attempt > 0:       # restart from the same warm start, relaxation halved
                 omega *= 0.5
-                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, True, p_floor)
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, True, p_floor)
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
@@ -264,7 +270,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             if attempt == 0 and not frozen:
                 continue
             if attempt > 0:
-                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, e, False, p_floor)
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor)
             lim = max_iter
             if attempt == 0 and lim > FROZEN_MAX_ITER:
                 lim = FROZEN_MAX_ITER

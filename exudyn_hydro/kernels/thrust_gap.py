@@ -171,3 +171,147 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, redge, qa,
             g1[i, j] = kg1 * inv
             c1[i, j] = kc1 * i2 * (eta[i, j] + eta[im, j]) * inv
     return hmin
+
+
+#: Rows of the (COEF_ROWS, n2 + 1) scratch array of thrust_coefficients_fast.
+COEF_ROWS = 16
+
+
+@jit
+def thrust_coefficients_fast(kin, rho, h_floor, centrifugal, dphi, rc, rf, redge, qa, nqa, qb,
+                             nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h, hdot,
+                             scr):
+    """thrust_coefficients with the radius as the inner loop; same results to the last bit.
+
+    Every quadrature node has the same angle at every radius, so its gap is
+    (h_p + z) + r (tilt_x sin - tilt_y cos): the two angle-only terms are formed once per
+    node and the loops over the radius (contiguous in every (n1, n2) array) run innermost,
+    where they vectorise (the reciprocals of the inverse-gap moments dominate). The sums
+    over the nodes keep the order of thrust_coefficients, so the coefficients are
+    identical. scr (COEF_ROWS, n2 + 1) is scratch: per-radius constants and the node sums.
+    """
+    n1, n2 = h.shape
+    om = kin[6] - kin[7]
+    wS = kin[6]
+    wH = kin[7]
+    cf = (wS * wS / 40.0 + wS * wH / 30.0 + wH * wH / 40.0) if centrifugal else 0.0
+    z = kin[0]
+    tx = kin[1]
+    ty = kin[2]
+    vz = kin[3]
+    wx = kin[4]
+    wy = kin[5]
+    kg2 = scr[0]
+    kc2 = scr[1]
+    kg1 = scr[2]
+    kc1 = scr[3]
+    ka = scr[4]
+    acc = scr[5]
+    hm = scr[6]
+    sh = scr[7]
+    shd = scr[8]
+    a2 = scr[9]
+    a3 = scr[10]
+    b2 = scr[11]
+    b3 = scr[12]
+    for jf in range(n2 + 1):
+        r = rf[jf]
+        if jf == 0:
+            drf = rc[0] - redge[0]
+        elif jf == n2:
+            drf = redge[1] - rc[n2 - 1]
+        else:
+            drf = rc[jf] - rc[jf - 1]
+        kg2[jf] = rho * r / (12.0 * drf)
+        kc2[jf] = rho * rho * cf * r * r
+        hm[jf] = 1e300
+    for j in range(n2):
+        r = rc[j]
+        dr = rf[j + 1] - rf[j]
+        kg1[j] = rho * math.log(rf[j + 1] / rf[j]) / 6.0
+        kc1[j] = rho * 0.5 * om * r * dr
+        ka[j] = rho * r * dr
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        # radial faces: int_cell h^3 dphi at every face radius
+        for jf in range(n2 + 1):
+            acc[jf] = 0.0
+        for q in range(nqc[i]):
+            w = qc[i, q, 0]
+            hz = qc[i, q, 1] + z
+            t = tx * qc[i, q, 3] - ty * qc[i, q, 2]
+            for jf in range(n2 + 1):
+                hn = hz + rf[jf] * t
+                hm[jf] = hn if hn < hm[jf] else hm[jf]
+                hn = hn if hn > h_floor else h_floor
+                acc[jf] += w * hn * hn * hn
+        # the face's viscosity: mean of its two cells (the edge faces: the edge cell)
+        # (acc <- acc / eta_face first: loops of few arrays vectorise)
+        acc[0] = acc[0] / (0.5 * (eta[i, 0] + eta[i, 0]))
+        for jf in range(1, n2):
+            acc[jf] = acc[jf] / (0.5 * (eta[i, jf - 1] + eta[i, jf]))
+        acc[n2] = acc[n2] / (0.5 * (eta[i, n2 - 1] + eta[i, n2 - 1]))
+        for jf in range(n2 + 1):
+            g2[i, jf] = gmul2[i, jf] * kg2[jf] * acc[jf]
+            c2[i, jf] = kc2[jf] * acc[jf]
+        # cell averages of h and dh/dt
+        for j in range(n2):
+            sh[j] = 0.0
+            shd[j] = 0.0
+        for q in range(nqc[i]):
+            w = qc[i, q, 0]
+            hz = qc[i, q, 1] + z
+            t = tx * qc[i, q, 3] - ty * qc[i, q, 2]
+            tw = wx * qc[i, q, 3] - wy * qc[i, q, 2]
+            for j in range(n2):
+                hn = hz + rc[j] * t
+                hn = hn if hn > h_floor else h_floor
+                sh[j] += w * hn
+                shd[j] += w * (vz + rc[j] * tw)
+        d = dphi[i]
+        for j in range(n2):
+            h[i, j] = sh[j] / d
+            hdot[i, j] = shd[j] / d
+            a_st[i, j] = ka[j] * d
+        # i-face: inverse-gap moments over the half intervals before and after face i
+        for j in range(n2):
+            a2[j] = 0.0
+            a3[j] = 0.0
+            b2[j] = 0.0
+            b3[j] = 0.0
+        for q in range(nqa[i]):
+            w = qa[i, q, 0]
+            hz = qa[i, q, 1] + z
+            t = tx * qa[i, q, 3] - ty * qa[i, q, 2]
+            for j in range(n2):
+                hn = hz + rc[j] * t
+                hn = hn if hn > h_floor else h_floor
+                u = 1.0 / hn
+                v = u * u * w
+                a2[j] += v
+                a3[j] += v * u
+        for q in range(nqb[i]):
+            w = qb[i, q, 0]
+            hz = qb[i, q, 1] + z
+            t = tx * qb[i, q, 3] - ty * qb[i, q, 2]
+            for j in range(n2):
+                hn = hz + rc[j] * t
+                hn = hn if hn > h_floor else h_floor
+                u = 1.0 / hn
+                v = u * u * w
+                b2[j] += v
+                b3[j] += v * u
+        # (split in two loops of few arrays each, so that both vectorise)
+        for j in range(n2):
+            mode = fmode[i, j]
+            a2[j] = (a2[j] if mode != 1 else 0.0) + (b2[j] if mode != 2 else 0.0)
+            a3[j] = (a3[j] if mode != 1 else 0.0) + (b3[j] if mode != 2 else 0.0)
+        for j in range(n2):
+            es = eta[i, j] + eta[im, j]
+            inv = 1.0 / (es * a3[j])
+            g1[i, j] = kg1[j] * inv
+            c1[i, j] = kc1[j] * a2[j] * es * inv
+    hmin = 1e300
+    for jf in range(n2 + 1):
+        hmin = hm[jf] if hm[jf] < hmin else hmin
+    return hmin
