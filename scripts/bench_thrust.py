@@ -7,14 +7,18 @@ Cases (``--case``):
                 r = 22-36 mm, 3000 rad/s), two-phase cavitation.
 Kinematics: runner 2 um off centre, tilted (bench 2e-5, 1e-5 rad; turbocharger 1e-5, 5e-6 rad).
 
-Each timed call perturbs the kinematics slightly (as the Newton iterations of an implicit time
-step do) and solves both films from their committed state. Prints the median time per call and
+The timed calls follow a transient as a run-up's time steps do (``--step``, default 0.126
+rad of a synchronous precession of the runner's tilt per step, two perturbed trials and the
+step's state per step, then a commit); ``--steady`` times steady solves perturbed about a
+committed state instead (the earlier protocol, which the time extrapolation of the warm
+start cannot help). Prints the median time per call and
 the errors of the net axial force and moments against a Richardson extrapolation of two fine
 cell-centred grids (refined twice in both directions, second order); ``--study`` also prints
 the grid study behind the default grids; ``--json FILE`` writes the figures.
 
     python scripts/bench_thrust.py [--case bench] [--n-phi 20 --n-r 14 --radial nodes]
-                                   [--repeat 200] [--study] [--json out.json]
+                                   [--step 0.126 | --steady] [--repeat 200] [--study]
+                                   [--json out.json]
 
 ``--n-phi`` is per segment (the ring has n_segments * n_phi cells in the angle).
 """
@@ -134,20 +138,53 @@ def reference(case):
     return f2 + (f2 - f1) / 3.0, f2
 
 
-def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench"):
-    """Median time (s) and iterations (both films) of a perturbed, warm-started solve."""
+def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None):
+    """Median wall and CPU time (s) of a warm-started solve of both films, and the mean
+    iterations (both films).
+
+    ``step`` (rad): transient, as in a run-up's time steps: the runner's tilt (the case's
+    magnitude) precesses synchronously and the runner oscillates axially by a quarter of
+    its offset, the orbit advancing ``step`` per time step (0.126: 50 steps per
+    revolution, as the run-ups). Each step solves two perturbed trials (Newton iterate,
+    finite-difference column) and the step's state, then commits it; all three are timed.
+    ``step=None``: steady solves perturbed about a committed steady state (the protocol
+    of earlier versions; no time extrapolation of the warm start applies there).
+    """
     b = bearing(n_phi, n_r, tol, radial, case)
     u, tx, ty, om = operating_point(case)
-    b.solve(u=u, tilt_x=tx, tilt_y=ty, omega=om)
-    b.commit()
-    times, iters = [], []
-    for k in range(repeat):
-        e = 1e-3 * ((k % 7) - 3)
+    times, cpu, iters = [], [], []
+
+    def timed(*args, **kw):
         t0 = time.perf_counter()
-        b.solve_kin(u * (1 + e), tx * (1 - e), ty, 1e-4 * e, 0.0, 0.0, om)
+        c0 = time.thread_time()
+        b.solve_kin(*args, **kw)
+        cpu.append(time.thread_time() - c0)
         times.append(time.perf_counter() - t0)
         iters.append(b.compressor.out[9] + b.turbine.out[9])
-    return statistics.median(times), statistics.median(iters)
+
+    if step is None:
+        b.solve(u=u, tilt_x=tx, tilt_y=ty, omega=om)
+        b.commit()
+        for k in range(repeat):
+            e = 1e-3 * ((k % 7) - 3)
+            timed(u * (1 + e), tx * (1 - e), ty, 1e-4 * e, 0.0, 0.0, om)
+    else:
+        tau = math.hypot(tx, ty)
+        dt = step / om
+        warm = 20
+        for k in range(warm + repeat // 3 + 1):
+            a = step * k
+            ca, sa = math.cos(a), math.sin(a)
+            st = (u * (1 + 0.25 * sa), tau * ca, tau * sa, 0.25 * u * om * ca,
+                  -tau * om * sa, tau * om * ca, om)
+            trials = ((st[0] * (1 + 1e-3),) + st[1:], (st[0] + 1e-5 * S_TOTAL,) + st[1:], st)
+            for kin in trials:
+                if k < warm:
+                    b.solve_kin(*kin, dt=dt)
+                else:
+                    timed(*kin, dt=dt)
+            b.commit()
+    return statistics.median(times), float(np.mean(iters)), statistics.median(cpu)
 
 
 def _err(v, ref):
@@ -203,8 +240,13 @@ def main():
     ap.add_argument("--n-phi", type=int, default=None, help="cells per pad in the angle")
     ap.add_argument("--n-r", type=int, default=None, help="radial unknowns")
     ap.add_argument("--radial", choices=("cells", "nodes"), default=None)
-    ap.add_argument("--tol", type=float, default=1e-6)
+    ap.add_argument("--tol", type=float, default=1e-7,
+                    help="film tolerance (default: the bearing elements' online tolerance)")
     ap.add_argument("--repeat", type=int, default=200)
+    ap.add_argument("--step", type=float, default=0.126,
+                    help="orbit angle per time step (rad) of the transient timing")
+    ap.add_argument("--steady", action="store_true",
+                    help="time steady solves about a committed state instead (old protocol)")
     ap.add_argument("--study", action="store_true", help="print the grid study")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
@@ -216,18 +258,21 @@ def main():
     v = loads(n_phi, n_r, radial, a.case, a.tol)
     e = _err(v, ref)
     m_err = float(np.linalg.norm(v[1:] - ref[1:]) / np.linalg.norm(ref[1:]))
-    t, it = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case)
+    t, it, tcpu = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case,
+                              None if a.steady else a.step)
     nseg = bearing(n_phi, n_r, a.tol, radial, a.case).turbine.geometry.n_segments
     res = dict(
         case=a.case, grid=f"2 x {nseg * n_phi} x {n_r} ({radial})", tol=a.tol,
-        median_time_s=t, median_iterations=it, force_N=v[0], moment_Nm=v[1:].tolist(),
+        protocol="steady" if a.steady else f"transient, {a.step} rad per step",
+        median_time_s=t, median_cpu_time_s=tcpu, mean_iterations=it, force_N=v[0],
+        moment_Nm=v[1:].tolist(),
         reference=ref.tolist(), error_force=e[0], error_moment=e[1:].tolist(),
         moment_error_vs_extrapolated=m_err,
         exudyn_hydro=exudyn_hydro.__version__, numba=numba.__version__, numpy=np.__version__,
         python=sys.version.split()[0], cpu=platform.processor() or platform.machine())
     print(f"double-acting thrust bearing ({a.case}), grid {res['grid']}, tol {a.tol:g}")
-    print(f"  median time per warm-started solve (both films): {t * 1e6:.0f} us, "
-          f"{it:.0f} iterations (both films)")
+    print(f"  median time per warm-started solve (both films, {res['protocol']}): "
+          f"{t * 1e6:.0f} us (CPU {tcpu * 1e6:.0f} us), {it:.1f} iterations (both films)")
     print(f"  net force {v[0]:.2f} N, moments {v[1]:.5f} {v[2]:.5f} N m")
     print(f"  reference (Richardson): {ref[0]:.2f} N, {ref[1]:.5f} {ref[2]:.5f} N m; errors "
           f"F_z {100 * e[0]:.2f} %, M_x {100 * e[1]:.2f} %, M_y {100 * e[2]:.2f} %, "
