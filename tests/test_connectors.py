@@ -210,3 +210,63 @@ def test_connector_input_errors():
     CreateJournalBearingConnector(mbs, [m0, m0], f)
     with pytest.raises(ValueError, match="another bearing"):
         CreateJournalBearingConnector(mbs, [m0, m0], f)
+
+
+def test_beam_nodes_carry_the_load_at_the_film_equilibrium():
+    """Connector bearings on the end nodes of Exudyn's ObjectBeamGeometricallyExact (axis
+    along the nodes' local x, hence markers whose localHT turns the bearing z onto x): a
+    stiff spinning beam shaft (free spin, no friction torque) loaded at mid-span settles
+    where the film's own steady solution for half the load puts each journal
+    (operating_point). Measured: 1e-5 of the eccentricity; a wrong frame would be off by
+    the whole eccentricity. (A slender shaft bends: its slope at the bearings, 3e-4 rad,
+    tilts the journals and moves the equilibrium by 0.3 %.)"""
+    from exudyn.itemInterface import (MarkerNodeRigid, MarkerNodePosition, NodeRigidBodyEP,
+                                      ObjectBeamGeometricallyExact)
+    from exudyn.utilities import RotationMatrix2EulerParameters, AngularVelocity2EulerParameters_t
+    omega, load, length, d = 900.0, 200.0, 0.2, 0.05
+    E, G, rho = 2.1e11, 8.1e10, 7850.0
+    A, I = math.pi * d ** 2 / 4, math.pi * d ** 4 / 64
+    sec = exu.BeamSection()
+    sec.stiffnessMatrix = np.diag([E * A, 0.9 * G * A, 0.9 * G * A, 2 * G * I, E * I, E * I])
+    sec.dampingMatrix = 1e-4 * sec.stiffnessMatrix
+    sec.massPerLength = rho * A
+    sec.inertia = rho * np.diag([2 * I, I, I])
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    ep0 = RotationMatrix2EulerParameters(np.eye(3))
+    ep_t = AngularVelocity2EulerParameters_t([omega, 0, 0], ep0)
+    xs = (-length / 2, 0.0, length / 2)
+    nodes = [mbs.AddNode(NodeRigidBodyEP(referenceCoordinates=[x, 0, 0] + list(ep0),
+                                         initialVelocities=[0, 0, 0] + list(ep_t)))
+             for x in xs]
+    for k in range(2):
+        mbs.AddObject(ObjectBeamGeometricallyExact(nodeNumbers=[nodes[k], nodes[k + 1]],
+                                                   length=length / 2, sectionData=sec))
+    ground = mbs.AddObject(ObjectGround())
+    z_to_x = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=float)
+    for k, (n, x) in enumerate(((nodes[0], xs[0]), (nodes[2], xs[2]))):
+        bore = mbs.AddMarker(MarkerBodyRigid(bodyNumber=ground,
+                                             localHT=exu.HT(z_to_x, [x, 0, 0])))
+        shaft = mbs.AddMarker(MarkerNodeRigid(nodeNumber=n, localHT=exu.HT(z_to_x, [0, 0, 0])))
+        CreateJournalBearingConnector(mbs, [bore, shaft], journal_film(), frictionTorque=False,
+                                      name=f"beam{k}")
+    mid = mbs.AddMarker(MarkerNodePosition(nodeNumber=nodes[1]))
+    mbs.AddLoad(LoadForceVector(markerNumber=mid, loadVector=[0, -load, 0]))
+    mbs.Assemble()
+    rec = []
+
+    def record(mbs_, t):
+        rec.append([o for b in GetConnectorBearings(mbs_)
+                    for o in (b.outputs()["ex"], b.outputs()["ey"])])
+        return True
+    AddStepFunction(mbs, postStep=record)
+    end = 0.03
+    assert SolveRotor(mbs, RotorSimulationSettings(end, STEP))
+    op = eh.operating_point(journal_film(), omega, load=load / 2, coefficients=False)
+    e_op = math.hypot(op.ex, op.ey)
+    last = np.array(rec[-int(2 * math.pi / omega / STEP):])
+    assert np.ptp(last, axis=0).max() < 1e-4 * e_op            # settled
+    for k in range(2):
+        assert abs(last[-1, 2 * k] - op.ex) < 1e-3 * e_op
+        assert abs(last[-1, 2 * k + 1] - op.ey) < 1e-3 * e_op
+

@@ -280,7 +280,12 @@ def CreateJournalBearingConnector(mbs, markerNumbers, film, contactStiffness=Non
     markerNumbers : [bore marker, journal marker]
         Rigid-body markers (``MarkerBodyRigid``, ``MarkerNodeRigid``) at the film's centre;
         the bore marker's frame is the bore frame (z = bearing axis), e.g. ground or a
-        housing body; the journal marker sits on the shaft (a rigid body, a beam node).
+        housing body; the journal marker sits on the shaft (a rigid body, a beam node) with
+        its z along the shaft axis. Where a frame's z is not the axis, the marker's
+        ``localHT`` turns it there: the nodes of ``ObjectBeamGeometricallyExact`` have the
+        beam axis along local x, so ``MarkerNodeRigid(nodeNumber=n,
+        localHT=exu.HT([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], [0, 0, 0]))`` (and the same
+        rotation on the bore marker of a shaft along global x).
     film : JournalFilm
         Geometry, lubricant, grid, cavitation model; owned by this bearing from now on.
     contactStiffness : float or None
