@@ -59,8 +59,14 @@ OMEGA_FULL_FILM = 1.0
 #: kink at the saturation pressure; a full Newton line step (1.0) oscillates between the
 #: full-film and the degassed branch there with lexicographic sweeps, 0.7 converged in
 #: every case tried. With the zebra sweeps 0.8 saves one warm iteration on 64x16 journal
-#: films (6 -> 5) and ~13 % of the cold-start iterations of the thrust segment.
-OMEGA_TWO_PHASE = 0.8
+#: films (6 -> 5) and ~13 % of the cold-start iterations of the thrust segment. Since a
+#: Newton step from the filled side stops at the saturation pressure
+#: (reynolds.KINK_EPS) the full step converges best (measured with that stop alone):
+#: warm-started 64x16, orbit step
+#: 0.06 / 0.126 rad, tol 1e-7: 0.8: 8.6 / 12.1, 0.9: 7.7 / 10.9, 1.0: 7.3 / 10.1, 1.1:
+#: 7.7 / 10.6 iterations; cold starts 0.8 -> 1.0: journal 128x32 114-123 -> 86-99, Hao
+#: thrust segment 463-585 -> 361-462, 64x16 journal about equal.
+OMEGA_TWO_PHASE = 1.0
 #: Over-relaxation of point complementarity sweeps (Reynolds, JFO).
 OMEGA_POINT = 1.6
 #: Film thickness floor as a fraction of the nominal clearance: where the surfaces touch,

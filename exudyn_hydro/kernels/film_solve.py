@@ -102,7 +102,8 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
                             hdot, F_old, inv_dt, fixed, True, T, r0, alpha_b, p0, T0,
                             omega, w2, Li, Lj)
             # the coarse operator only sees fully filled cells, where the Newton matrix is
-            # the fixed full-film one: rebuild it only when the filled set has changed
+            # the fixed full-film one, and the slopes of the degassed cells at the fronts
+            # (multigrid._held_face): rebuild it only when the filled set has changed
             changed = _filled_set_changed(F, bsrc)
             if it == 1 or changed:
                 build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, True,

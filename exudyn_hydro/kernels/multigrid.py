@@ -34,6 +34,14 @@ from .reynolds import _own_slope_coefficient, _sum_conductance, _apply_update
 #: energy-minimising step along the correction is ~1 (Galerkin) and doubled the
 #: iterations: the over-shoot is what the next smoothing sweep needs.
 OVER = 1.6
+#: Extra over-correction (a factor on OVER) of the two-phase coarse correction in the filled
+#: cells next to a degassed cell along i (the cavitation fronts). The aggregates there are
+#: cut by the front, and even with the degassed cells following (_held_face) the correction
+#: of the front cells stays too small. Warm-started iterations at tol 1e-7, orbit step
+#: 0.126 rad (iters_study), 64x16 / 128x32: 1.0: 9.4 / 11.5, 1.2: 9.0 / 11.0, 1.5: 8.7 /
+#: 10.6, 2.0: 9.7 / 11.2 (and at 0.8 / 0.95 eccentricity 1.0: 11.6 / 14.3 and 14.6 / 21.7,
+#: 1.5: 10.8 / 12.7 and 13.5 / 18.8); on the front upstream only or on both sides: the same.
+FRONT_OVER = 1.5
 #: Line sweeps per level going down / coming up the V-cycle, and on the coarsest grid.
 #: With the lexicographic sweeps V(1,0) with 4 coarsest sweeps needed the same iterations
 #: as V(1,1); with the zebra sweeps V(1,1) saves one to two iterations of the fine cycle
@@ -378,7 +386,11 @@ def _takes_correction(fixed, F, i, j, two_phase):
 
     In degassed cells (F < 1) the balance is carried by the upwinded Couette flux, which
     the line sweeps resolve in one pass along the flow; a smooth coarse correction across
-    the saturation kink of F(p) only makes Newton cycle there (measured: stalls at 2e-2).
+    the saturation kink of F(p) only makes Newton cycle there (measured: stalls at 2e-2;
+    with the kink-limited update and every free cell in P^T J P, rebuilt when the filled
+    set changes: 10.3 warm iterations at orbit step 0.126 rad on 64x16 against 9.4 with
+    them left out). They enter the coarse operator only through the faces to the filled
+    cells, as cells that follow the correction (_held_face).
     """
     if fixed[i, j] >= 0:
         return False
@@ -388,9 +400,12 @@ def _takes_correction(fixed, F, i, j, two_phase):
 
 
 @jit
-def _coarse_face(D, W_or_S, E_or_N, K, L, g, tk, tl):
+def _coarse_face(D, W_or_S, E_or_N, K, L, g, tk, tl, gk, gl):
     """Add the fine face of conductance g between cell k (aggregate K) and its lower
-    neighbour l (aggregate L) to the coarse stencils; tk, tl: the cells take corrections."""
+    neighbour l (aggregate L) to the coarse stencils; tk, tl: the cells take corrections.
+    gk (gl): what the face adds to the diagonal of k (l) when only k (l) takes the
+    correction -- g if the other cell is held (supply), less if it is a degassed cell
+    that follows the correction (_held_face)."""
     if tk and tl:
         if K != L:
             D[K] += g
@@ -398,14 +413,65 @@ def _coarse_face(D, W_or_S, E_or_N, K, L, g, tk, tl):
             W_or_S[K] -= g
             E_or_N[L] -= g
     elif tk:
-        D[K] += g
+        D[K] += gk
     elif tl:
-        D[L] += g
+        D[L] += gl
+
+
+#: What a cell without correction next to one with it does in the coarse operator
+#: (_held_face): held (Dirichlet) or follows as a two-phase degassed cell. (The JFO
+#: analogue, a cavitated cell whose film fraction follows, saved 2-4 % of the warm
+#: iterations but diverged on the cold-started 1-D pocket of test_jfo_pocket: the
+#: fraction is clipped to [0, 1] and updated only by the next point sweep.)
+FOLLOW_NONE = 0
+FOLLOW_TWO_PHASE = 1
+#: Smallest fraction of the face conductance a following degassed cell leaves on the
+#: coarse diagonal: keeps the coarse operator of a filled island between re-forming
+#: fronts (or a steady film, whose degassed cells have no storage) away from singular.
+#: Journal fronts at run-up steps give 0.45-0.55, so it does not act there.
+FOLLOW_MIN = 0.25
+
+
+@jit
+def _held_face(g, cin, i, j, fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow):
+    """Diagonal term of a filled cell's coarse row from its face (conductance g) to the
+    neighbour (i, j) that takes no correction.
+
+    A supply cell is held: the face adds g (Dirichlet). A degassed cell (two-phase,
+    F < 1) follows: a pressure change e of the filled cell moves it by g e / J with J its
+    own Newton diagonal (Poiseuille plus dF times the upwinded Couette outflow and
+    storage), which changes its flows into the filled cell by (g + u) g e / J, u = c dF
+    if the Couette flow runs from it into the filled cell. Eliminating it (a one-cell Schur
+    complement) leaves g (1 - (g + u) / J): about g where the film ruptures (u = 0) but
+    much less where it re-forms (the degassed cell delivers a fixed Couette flux, a
+    Neumann condition for the filled region). Treating it as Dirichlet there made the
+    coarse correction too stiff at the reformation front: the slow mode of the two-phase
+    iteration (contraction ~0.4 per iteration vs 0.26 for the full film).
+    """
+    if follow == FOLLOW_NONE or F[i, j] >= 1.0 or fixed[i, j] >= 0:
+        return g
+    ks = _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+    u = cin * dF[i, j]
+    # the coarse correction is smooth, so the degassed cell's neighbours across the flow
+    # (j) move with it: its diagonal without the j faces
+    jd = g1[i, j] + g1[i + 1 if i < g1.shape[0] - 1 else 0, j] + dF[i, j] * ks
+    r = 1.0 - (g + u) / jd if jd > 0.0 else 0.0
+    return g * (r if r > FOLLOW_MIN else FOLLOW_MIN)
 
 
 @jit
 def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
                  nl, m1, m2, off, first, ratio, A, wl):
+    """build_coarse_follow with the two-phase degassed cells following (two_phase) or
+    every cell without correction held."""
+    build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
+                        FOLLOW_TWO_PHASE if two_phase else FOLLOW_NONE,
+                        nl, m1, m2, off, first, ratio, A, wl)
+
+
+@jit
+def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
+                        follow, nl, m1, m2, off, first, ratio, A, wl):
     """Aggregate the fine Newton Jacobian into the coarse stencils of every level.
 
     The first coarse level is P^T J P over the cells that take corrections
@@ -449,15 +515,39 @@ def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_pha
             if tk:
                 ACT[K] = 1.0
             # face i-1/2 to the cell (im, j)
-            _coarse_face(D, W, E, K, am + (j >> s2), g1[i, j],
-                         tk, _takes_correction(fixed, F, im, j, two_phase))
+            tl = _takes_correction(fixed, F, im, j, two_phase)
+            g = g1[i, j]
+            gk = g
+            gl = g
+            if tk != tl:
+                c = c1[i, j]
+                if tk:
+                    gk = _held_face(g, c if c > 0.0 else 0.0, im, j, fixed, F,
+                                    dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow)
+                else:
+                    gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F,
+                                    dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow)
+            _coarse_face(D, W, E, K, am + (j >> s2), g, tk, tl, gk, gl)
             # face j-1/2: the edge for j = 0, else to the cell (i, j - 1)
             if j == 0:
                 if tk:
                     D[K] += g2[i, 0]
             else:
-                _coarse_face(D, S, N, K, a1 + ((j - 1) >> s2), g2[i, j],
-                             tk, _takes_correction(fixed, F, i, j - 1, two_phase))
+                tl = _takes_correction(fixed, F, i, j - 1, two_phase)
+                g = g2[i, j]
+                gk = g
+                gl = g
+                if tk != tl:
+                    c = c2[i, j]
+                    if tk:
+                        gk = _held_face(g, c if c > 0.0 else 0.0, i, j - 1,
+                                        fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt,
+                                        follow)
+                    else:
+                        gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed,
+                                        F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt,
+                                        follow)
+                _coarse_face(D, S, N, K, a1 + ((j - 1) >> s2), g, tk, tl, gk, gl)
         if _takes_correction(fixed, F, i, n2 - 1, two_phase):
             D[a1 + ((n2 - 1) >> s2)] += g2[i, n2]
     _finish_level(0, m1, m2, off, A)
@@ -504,6 +594,12 @@ def apply_coarse(p, F, dF, R, fixed, two_phase, T, r0, alpha_b, p0, T0,
             if ACT[o + (i >> s1) * cm2 + (j >> s2)] != 0.0 and _takes_correction(fixed, F, i, j,
                                                                              two_phase):
                 dlt = over * X[o + (i >> s1) * cm2 + (j >> s2)]
+                if two_phase:
+                    # a filled cell next to a degassed one along the flow: the front
+                    im = i - 1 if i > 0 else n1 - 1
+                    ip = i + 1 if i < n1 - 1 else 0
+                    if F[im, j] < 1.0 or F[ip, j] < 1.0:
+                        dlt *= FRONT_OVER
                 c = _apply_update(p, F, dF, i, j, dlt, two_phase, T, r0, alpha_b, p0, T0)
                 if c > big:
                     big = c

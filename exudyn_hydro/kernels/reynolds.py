@@ -42,6 +42,14 @@ MODEL_REYNOLDS = 2
 MODEL_TWO_PHASE = 3
 MODEL_JFO = 4
 
+#: A two-phase Newton step from a filled cell (F = 1) that would cross the saturation
+#: pressure stops just below it (relative margin KINK_EPS, so that the next step
+#: linearises on the degassed branch). On the filled side dF/dp = 0, so the step ignores
+#: that the Couette flux drops with F below saturation and overshoots: at a re-forming
+#: front a warm start 5e-3 off became 8e-2 off after the first sweep (the iterations at
+#: orbit step 0.126 rad, 64x16: 17.7 -> 12.1 with the stop).
+KINK_EPS = 1e-9
+
 
 @jit
 def update_fraction_field(p, T, F, dF, r0, alpha_b, p0, T0):
@@ -129,6 +137,11 @@ def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
         if pn < 0.1 * p[i, j]:
             pn = 0.1 * p[i, j]
         f, s = fraction_and_slope(pn, T[i, j], r0, alpha_b, p0, T0)
+        if f < 1.0 and F[i, j] >= 1.0 and alpha_b > 0.0:
+            ps = (1.0 - KINK_EPS) * (r0 + alpha_b) * p0 * T[i, j] / (T0 * alpha_b)
+            if pn < ps:
+                pn = ps if ps < p[i, j] else p[i, j]
+                f, s = fraction_and_slope(pn, T[i, j], r0, alpha_b, p0, T0)
         F[i, j] = f
         dF[i, j] = s
     change = abs(pn - p[i, j])
