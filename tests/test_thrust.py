@@ -494,6 +494,7 @@ def test_fast_coefficients_identical(radial, angular):
     """The radius-inner coefficient assembly gives the reference kernel's coefficients to
     the last bit (same operations in the same order), with tilt, squeeze and feeds."""
     from exudyn_hydro.kernels import thrust_gap as TG
+    import thrust_reference
     g = ThrustPadGeometry(8, 6e-3, 12e-3, deg(9), 100e-6, deg(27), 20e-6, deg(9),
                           feed_width=deg(4.5), feed_radii=(6e-3, 8e-3))
     f = ThrustFilm(g, DEFAULT_OIL, clearance=15e-6, n_phi=12, n_r=11, radial=radial,
@@ -507,9 +508,9 @@ def test_fast_coefficients_identical(radial, angular):
         args = (kin, f._prm[0], f._prm[17], True, f.dphi, f.r, f.r_faces, f._redge, f._qa,
                 f._nqa, f._qb, f._nqb, f._qc, f._nqc, f._fmode, f._gmul2, f._eta, *arrs)
         if fast:
-            hmin = TG.thrust_coefficients_fast(*args, np.zeros((TG.COEF_ROWS, f.n_r + 1)))
+            hmin = TG.thrust_coefficients(*args, np.zeros((TG.COEF_ROWS, f.n_r + 1)))
         else:
-            hmin = TG.thrust_coefficients(*args)
+            hmin = thrust_reference.thrust_coefficients(*args)
         res.append([hmin] + arrs)
     for a, b in zip(*res):
         assert np.array_equal(a, b)

@@ -13,7 +13,7 @@ Parameter vector ``prm``:
 import math
 
 from .._jit import jit
-from .thrust_gap import thrust_coefficients_fast
+from .thrust_gap import thrust_coefficients
 from .thrust_loads import thrust_loads
 from .reynolds import MODEL_HALF_SOMMERFELD
 from .film_solve import solve_film
@@ -58,7 +58,7 @@ def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc
         if not math.isfinite(kin[k]):
             out[OUT_STATUS] = -1.0
             return
-    hmin = thrust_coefficients_fast(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf,
+    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf,
                                     redge, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, eta, g1,
                                     c1, g2, c2, a_st, h, hdot, cscr)
     flows = w1[0, :5]
