@@ -6,7 +6,7 @@ import numpy as np
 from .. import constants as C
 from .._checks import check_open_unit
 from ..kernels import multigrid as MG
-from ..kernels.film_solve import freeze_operator
+from ..kernels.film_solve import build_full_film_operator
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
 #: slowed down (its state drifts from the current one).
@@ -177,10 +177,10 @@ class FilmHistory:
         if (self._frozen is None or self._fell_back or self._freeze_age >= FREEZE_MAX_AGE
                 or iters > self._freeze_iters):
             m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj = self._mg[:11]
-            freeze_operator(self._p, self._F, self._dF, self._g1, self._c1, self._g2,
-                            self._c2, self._a, self._h, self._hdot, self._prm[13],
-                            self._fixed, self._w1, m1, m2, off, first, ratio, A, wl, Li, Si,
-                            Lj)
+            build_full_film_operator(self._p, self._F, self._dF, self._g1, self._c1,
+                                     self._g2, self._c2, self._a, self._h, self._hdot,
+                                     self._prm[13], self._fixed, self._w1, m1, m2, off,
+                                     first, ratio, A, wl, Li, Si, Lj)
             self._frozen = self._copy_operator(self._frozen)
             self._ext[1] = 1.0
             self._freeze_age = 0

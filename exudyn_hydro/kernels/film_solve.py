@@ -55,6 +55,17 @@ def _filled_set_changed(F, snap):
 
 
 @jit
+def build_full_film_operator(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, w1, m1,
+                             m2, off, first, ratio, A, wl, Li, Si, Lj):
+    """Factor the full-film line matrices and build the multigrid hierarchy of the current
+    face coefficients: in every full-film solve without a frozen operator, and at commit()
+    to freeze the accepted state's for the solves of the following time steps."""
+    factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
+    build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
+                 m1.shape[0], m1, m2, off, first, ratio, A, wl)
+
+
+@jit
 def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                  F_old, inv_dt, fixed, two_phase, T, r0, alpha_b, p0, T0, omega, tol,
                  max_iter, w1, w2, stats, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc,
@@ -63,7 +74,8 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
 
     The full-film problem is linear with a fixed matrix: its line factorisations and
     coarse operators are built once per solve -- or, ``frozen``, taken as they are
-    (freeze_operator built them at an earlier accepted state: the sweeps and the coarse
+    (build_full_film_operator built them at an earlier accepted state: the sweeps and the
+    coarse
     correction act on the current residual, so they still converge to this A p = b) --
     and R doubles as the scratch of the zebra line solves (reynolds.sweep_linear). The two-phase Jacobian changes with F(p):
     the line-Newton matrices are assembled at every sweep (reynolds.sweep_lines, with
@@ -82,9 +94,8 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         own_slope_field(c1, c2, a_st, h, hdot, inv_dt, Li[3])
     else:
         if not frozen:
-            factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
-            build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
-                         nl, m1, m2, off, first, ratio, A, wl)
+            build_full_film_operator(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed,
+                                     w1, m1, m2, off, first, ratio, A, wl, Li, Si, Lj)
         linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                       F_old, inv_dt, fixed, bsrc)
     it = 0
@@ -211,7 +222,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
     ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
-    frozen at the last accepted state (freeze_operator) and serve as they are; a solve
+    frozen at the last accepted state (build_full_film_operator) and serve as they are; a
+    solve
     that has to build its own clears the flag.
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
     j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
@@ -297,12 +309,3 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                inv_dt, fixed, p_skip, supply_out, flows, R, full_film)
     stats[2] = flows[4]
 
-
-@jit
-def freeze_operator(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, w1, m1, m2, off,
-                    first, ratio, A, wl, Li, Si, Lj):
-    """Factor the full-film line matrices and build the multigrid hierarchy of the current
-    (accepted) face coefficients, for the full-film solves of the following time steps."""
-    factor_lines(g1, g2, fixed, Li, Si, Lj, w1)
-    build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, False,
-                 m1.shape[0], m1, m2, off, first, ratio, A, wl)

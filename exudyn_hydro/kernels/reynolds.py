@@ -34,7 +34,7 @@ lines), which hides the latency of the tridiagonal recurrences. film_solve.solve
 multigrid.py until the largest pressure update is below tol times the pressure span.
 """
 from .._jit import jit
-from .two_phase import fraction_and_slope
+from .two_phase import fraction_and_slope, saturation_pressure
 
 MODEL_NONE = 0
 MODEL_HALF_SOMMERFELD = 1
@@ -138,7 +138,7 @@ def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
             pn = 0.1 * p[i, j]
         f, s = fraction_and_slope(pn, T[i, j], r0, alpha_b, p0, T0)
         if f < 1.0 and F[i, j] >= 1.0 and alpha_b > 0.0:
-            ps = (1.0 - KINK_EPS) * (r0 + alpha_b) * p0 * T[i, j] / (T0 * alpha_b)
+            ps = (1.0 - KINK_EPS) * saturation_pressure(T[i, j], r0, alpha_b, p0, T0)
             if pn < ps:
                 pn = ps if ps < p[i, j] else p[i, j]
                 f, s = fraction_and_slope(pn, T[i, j], r0, alpha_b, p0, T0)
@@ -147,6 +147,33 @@ def _apply_update(p, F, dF, i, j, delta, two_phase, T, r0, alpha_b, p0, T0):
     change = abs(pn - p[i, j])
     p[i, j] = pn
     return change
+
+
+@jit
+def _newton_row(i, j, p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                F_old, inv_dt, fixed, two_phase, Ks, g_lo, g_hi, u_lo, u_hi):
+    """Row of cell (i, j) in a line-Newton system: (rhs, diagonal, lower, upper).
+
+    g_lo, g_hi: the conductances to the line's previous and next cell (0 at an edge);
+    u_lo, u_hi: two-phase, the upwinded Couette couplings c dF of those neighbours (kg/s
+    per Pa, 0 where the flow does not come from them). Supply cells: identity rows.
+    """
+    if fixed[i, j] >= 0:
+        return 0.0, 1.0, 0.0, 0.0
+    rr = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                        hdot, F_old, inv_dt)
+    dd = _sum_conductance(i, j, g1, g2)
+    ll = -g_lo
+    uu = -g_hi
+    if two_phase:
+        dd += dF[i, j] * Ks[i, j]
+        ll -= u_lo
+        uu += u_hi
+        # a closing gap can make the storage slope negative; keep the line diagonally
+        # dominant so the Newton step stays a contraction
+        dmin = abs(ll) + abs(uu)
+        dd = dd if dd >= dmin else dmin + 1e-30
+    return rr, dd, ll, uu
 
 
 @jit
@@ -179,27 +206,12 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
             ip = i + 1 if i < n1 - 1 else 0
             last = i == n1 - 1
             for j in range(c, n2, 2):
-                if fixed[i, j] >= 0:
-                    ll = 0.0
-                    uu = 0.0
-                    dd = 1.0
-                    rr = 0.0
-                else:
-                    rr = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
-                                        Fb_hi, a_st, h, hdot, F_old, inv_dt)
-                    dd = _sum_conductance(i, j, g1, g2)
-                    ll = -g1[i, j]
-                    uu = -g1[ip, j]
-                    if two_phase:
-                        dd += dF[i, j] * Ks[i, j]
-                        cw = c1[i, j]
-                        ce = c1[ip, j]
-                        ll -= cw * dF[im, j] if cw > 0.0 else 0.0
-                        uu += ce * dF[ip, j] if ce < 0.0 else 0.0
-                        # a closing gap can make the storage slope negative; keep the line
-                        # diagonally dominant so the Newton step stays a contraction
-                        dmin = abs(ll) + abs(uu)
-                        dd = dd if dd >= dmin else dmin + 1e-30
+                cw = c1[i, j]
+                ce = c1[ip, j]
+                rr, dd, ll, uu = _newton_row(
+                    i, j, p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                    hdot, F_old, inv_dt, fixed, two_phase, Ks, g1[i, j], g1[ip, j],
+                    cw * dF[im, j] if cw > 0.0 else 0.0, ce * dF[ip, j] if ce < 0.0 else 0.0)
                 # periodic Thomas elimination (Sherman-Morrison): gamma = -d[0],
                 # alpha = lo[0], beta = up[n1-1]
                 if i == 0:
@@ -235,28 +247,17 @@ def sweep_lines(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, h
     x = Lj[1]
     for c in range(2):
         for j in range(n2):
+            jm = j - 1 if j > 0 else 0
+            jp = j + 1 if j < n2 - 1 else n2 - 1
             for i in range(c, n1, 2):
-                if fixed[i, j] >= 0:
-                    ll = 0.0
-                    uu = 0.0
-                    dd = 1.0
-                    rr = 0.0
-                else:
-                    rr = -cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
-                                        Fb_hi, a_st, h, hdot, F_old, inv_dt)
-                    dd = _sum_conductance(i, j, g1, g2)
-                    ll = -g2[i, j] if j > 0 else 0.0
-                    uu = -g2[i, j + 1] if j < n2 - 1 else 0.0
-                    if two_phase:
-                        dd += dF[i, j] * Ks[i, j]
-                        jm = j - 1 if j > 0 else 0
-                        jp = j + 1 if j < n2 - 1 else n2 - 1
-                        cs = c2[i, j]
-                        cn = c2[i, j + 1]
-                        ll -= cs * dF[i, jm] if (j > 0 and cs > 0.0) else 0.0
-                        uu += cn * dF[i, jp] if (j < n2 - 1 and cn < 0.0) else 0.0
-                        dmin = abs(ll) + abs(uu)
-                        dd = dd if dd >= dmin else dmin + 1e-30
+                cs = c2[i, j]
+                cn = c2[i, j + 1]
+                rr, dd, ll, uu = _newton_row(
+                    i, j, p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
+                    hdot, F_old, inv_dt, fixed, two_phase, Ks,
+                    g2[i, j] if j > 0 else 0.0, g2[i, j + 1] if j < n2 - 1 else 0.0,
+                    cs * dF[i, jm] if (j > 0 and cs > 0.0) else 0.0,
+                    cn * dF[i, jp] if (j < n2 - 1 and cn < 0.0) else 0.0)
                 if j == 0:
                     b = 1.0 / dd
                     cp[i, 0] = uu * b
@@ -424,9 +425,10 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
     the latency of the Thomas recurrences (one line alone runs at ~20 cycles per row).
     Each line is corrected by its factored line matrix applied to the current residual
     b - A p: with the factors of this A that is the exact line solve; with factors frozen
-    at an earlier state (film_solve.freeze_operator) an approximate one whose fixed point
-    is still A p = b. w2: (8, n2), S: (n1, n2) scratch. With an odd number of lines around
-    the circumference lines 0 and n1-1 share a colour (a Jacobi pair at the seam).
+    at an earlier state (film_solve.build_full_film_operator at commit) an approximate one
+    whose fixed point is still A p = b. w2: (8, n2), S: (n1, n2) scratch. With an odd
+    number of lines around the circumference lines 0 and n1-1 share a colour (a Jacobi
+    pair at the seam).
     """
     n1, n2 = p.shape
     big = 0.0

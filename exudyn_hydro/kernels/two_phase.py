@@ -21,6 +21,12 @@ def fraction(p, T, r0, alpha_b, p0, T0):
 
 
 @jit
+def saturation_pressure(T, r0, alpha_b, p0, T0):
+    """p_sat (Pa) at temperature T (K): the lowest absolute pressure with F = 1 (alpha_b > 0)."""
+    return (r0 + alpha_b) * p0 * T / (T0 * alpha_b)
+
+
+@jit
 def fraction_and_slope(p, T, r0, alpha_b, p0, T0):
     """F(p, T) (-) and dF/dp (1/Pa); the slope is 0 where F is capped at 1."""
     if p <= 0.0:
