@@ -68,6 +68,7 @@ import numpy as np
 import exudyn as exu
 
 from .elements.rotor import RotorModel, AddStepFunction, RotorSimulationSettings
+from .elements._coupling import held_differences
 from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
 from .rotor.timoshenko import DOFS_PER_NODE
@@ -1133,7 +1134,8 @@ class RunUp:
         sim.solution.restart.continueIfAvailable = bool(continue_restart)
         sim.parallel.numberOfThreads = s.numberOfThreads
         try:
-            ok = self.mbs.SolveDynamic(sim, solverType=s.solverType)
+            with held_differences(self.mbs):
+                ok = self.mbs.SolveDynamic(sim, solverType=s.solverType)
             err = None
         except Exception as e:  # a Python user function raised (exudyn ModelError)
             ok, err = False, e

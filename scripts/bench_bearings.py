@@ -115,18 +115,21 @@ def build_sfr(grid, omega=3000.0, film_tol=None):
     return SC, mbs, it, bs
 
 
-def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None):
+def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, threads=None):
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
     from exudyn_hydro.runup import default_absolute_tolerance, RunUpSettings
     SC, mbs, it, bs = build(grid, film_tol=film_tol)
     model = it["model"]
+    if threads is not None:
+        model.hooks.threads = threads
     stamps, snap = [], {}
 
     def counters():
         return {"evals": sum(b.film_evaluations for b in bs),
                 "film_time": sum(b.film_time for b in bs),
+                "film_cpu": sum(b.film_cpu for b in bs),
                 "force": model.force_calls, "jac": model.jacobian_calls,
-                "clock": time.perf_counter()}
+                "clock": time.perf_counter(), "cpu": time.process_time()}
 
     def post(mbs_, t):
         stamps.append(time.perf_counter())
@@ -151,7 +154,9 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None):
             "mean_us_per_step": wall / n * 1e6,
             "film_evaluations_per_step": evals / n,
             "film_evaluations_per_step_per_film": evals / n / n_films,
-            "film_share": (end["film_time"] - snap["film_time"]) / wall,
+            "film_share": (end["film_cpu"] - snap["film_cpu"]) / (end["cpu"] - snap["cpu"]),
+            "cpu_us_per_step": (end["cpu"] - snap["cpu"]) / n * 1e6,
+            "threads": model.hooks.threads,
             "force_calls_per_step": (end["force"] - snap["force"]) / n,
             "jacobian_calls": end["jac"] - snap["jac"],
             "jacobians_per_step": (end["jac"] - snap["jac"]) / n, "steps": n,
@@ -175,6 +180,9 @@ def main():
                     help="finite-difference scheme of the film Jacobians")
     ap.add_argument("--film-tol", type=float, default=None,
                     help="filmTolerance of the bearings (default: ONLINE_FILM_TOLERANCE)")
+    ap.add_argument("--threads", type=int, choices=(1, 2), default=None,
+                    help="threads that solve the films (default: RotorModel.hooks, 2 on "
+                         "2+ cores)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     from exudyn_hydro.elements._coupling import Coupling
@@ -188,12 +196,13 @@ def main():
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
             continue
-        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol)
+        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol, a.threads)
         res[name] = r
         print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
               f"{r['film_evaluations_per_step']:.2f} film evals/step "
               f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films), "
-              f"film share {100 * r['film_share']:.0f} %, "
+              f"film share {100 * r['film_share']:.0f} % of CPU ({r['threads']} threads, "
+              f"CPU {r['cpu_us_per_step']:.0f} us/step), "
               f"{r['force_calls_per_step']:.2f} force calls/step, "
               f"{r['jacobians_per_step']:.3f} Jacobians/step ({r['jacobian_calls']}), "
               f"mean {r['mean_us_per_step']:.0f} us/step, "

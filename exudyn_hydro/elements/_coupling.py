@@ -23,6 +23,7 @@ positions use 1e-5 c (far above the solver noise of ~1e-9 of the force).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 
@@ -115,6 +116,26 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
         f[3] += z * fx
 
 
+_HELD_KEY = "heldDifferences"
+
+
+@contextlib.contextmanager
+def held_differences(mbs):
+    """Within the block, the film Jacobians of ``mbs``'s bearings take their
+    finite-difference columns from solves started at the base solve's fields
+    (``FilmHistory.hold_start``): about half the iterations, derivatives good to 1e-4 ..
+    2e-2 instead of ~1e-7. For Newton inside time integration (``SolveRotor`` and the
+    run-up driver use it); a linearisation outside it (``mbs.ComputeLinearizedSystem``)
+    gets the accurate differences."""
+    reg = registry(mbs)
+    old = reg.get(_HELD_KEY, False)
+    reg[_HELD_KEY] = True
+    try:
+        yield
+    finally:
+        reg[_HELD_KEY] = old
+
+
 def set_supply_pressure(film, gauge_pressure):
     """Hold every supply cell of a JournalFilm at ``gauge_pressure`` (Pa) and reset its
     history (the features' own pressures are overridden)."""
@@ -147,6 +168,9 @@ class Coupling:
         self.n_base = 0             #: base evaluations (force calls)
         self.n_jacobian = 0         #: Jacobian evaluations
         self.solve_time = 0.0       #: wall time spent in film solves (s)
+        #: CPU time of the solving thread in film solves (s): with the films solved two at
+        #: a time (``RotorModel.hooks``) the wall times overlap, the CPU times add up
+        self.solve_cpu = 0.0
         self.error = None
 
     # -- subclass interface -------------------------------------------------------
@@ -169,6 +193,7 @@ class Coupling:
         return d if d > 0.0 else math.inf
 
     def _timed_solve(self, t, dt):
+        c0 = time.thread_time()
         t0 = time.perf_counter()
         try:
             out = self._solve(dt)
@@ -183,6 +208,7 @@ class Coupling:
             registry(self.mbs)["filmError"] = msg
             raise FloatingPointError(msg) from e
         self.solve_time += time.perf_counter() - t0
+        self.solve_cpu += time.thread_time() - c0
         self.n_solves += 1
         return out
 
@@ -203,17 +229,24 @@ class Coupling:
         or central when ``f0`` is None. Leaves ``self._kin`` at k0."""
         kin = self._kin
         D = None
-        for col, (j, hj) in enumerate(zip(index, steps)):
-            kin[:] = k0
-            kin[j] += hj
-            fp = self._loads(t, dt).copy()
-            if D is None:
-                D = np.empty((fp.size, len(steps)))
-            if f0 is None:
-                kin[j] -= 2.0 * hj
-                D[:, col] = (fp - self._loads(t, dt)) / (2.0 * hj)
-            else:
-                D[:, col] = (fp - f0) / hj
+        films = self.films() if registry(self.mbs).get(_HELD_KEY, False) else ()
+        for f in films:     # the columns start from the last (base) solve's fields
+            f.hold_start()
+        try:
+            for col, (j, hj) in enumerate(zip(index, steps)):
+                kin[:] = k0
+                kin[j] += hj
+                fp = self._loads(t, dt).copy()
+                if D is None:
+                    D = np.empty((fp.size, len(steps)))
+                if f0 is None:
+                    kin[j] -= 2.0 * hj
+                    D[:, col] = (fp - self._loads(t, dt)) / (2.0 * hj)
+                else:
+                    D[:, col] = (fp - f0) / hj
+        finally:
+            for f in films:
+                f.release_start()
         kin[:] = k0
         return D
 

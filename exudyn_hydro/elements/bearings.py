@@ -109,7 +109,7 @@ def _station_matrix(axial_offset):
 def _register(mbs, model, element, couplings, film_tolerance):
     apply_film_tolerance([f for c in couplings for f in c.films()], film_tolerance)
     for c in couplings:
-        model.add_force(c.force, c.jacobian)
+        model.add_force(c.force, c.jacobian, threadSafe=True)
         AddStepFunction(mbs, postStep=c.post_step)
     registry(mbs).setdefault("bearings", []).append(element)
 
@@ -134,6 +134,11 @@ class _Element:
     def film_time(self):
         """Wall time spent in film solves so far (s)."""
         return sum(c.solve_time for c in self.couplings)
+
+    @property
+    def film_cpu(self):
+        """CPU time spent in this element's film solves so far (s), all threads."""
+        return sum(c.solve_cpu for c in self.couplings)
 
     def get_state(self):
         """Committed film fields and commit time (for checkpoint / resume)."""

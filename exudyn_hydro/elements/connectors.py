@@ -211,6 +211,10 @@ class ConnectorBearing:
     def film_time(self):
         return self.coupling.solve_time
 
+    @property
+    def film_cpu(self):
+        return self.coupling.solve_cpu
+
     def get_state(self):
         return [self.coupling.get_state()]
 

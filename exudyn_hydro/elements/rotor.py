@@ -32,6 +32,8 @@ from exudyn.itemInterface import (NodeGenericODE2, ObjectGenericODE2, VObjectGen
 
 from ..rotor.timoshenko import Rotor, assemble, gravity_load, DOFS_PER_NODE
 from ..rotor.speed import check_speed_profile
+from ._threads import HookRunner
+from ._coupling import held_differences
 
 __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction",
            "RotorSimulationSettings", "SolveRotor"]
@@ -60,6 +62,11 @@ class RotorModel:
         self._unbalances = [(DOFS_PER_NODE * b.node, float(b.magnitude), float(b.angle))
                             for b in rotor.unbalances if b.magnitude > 0.0]
         self._forces = []            # list of (force, jacobian)
+        self._safe = []              # per force: may run on the second hook thread
+        #: Evaluates the registered forces and Jacobians; the thread-safe ones (the
+        #: bearing elements' films) two at a time (``elements._threads``). Set
+        #: ``hooks.threads = 1`` to keep every hook on Exudyn's thread.
+        self.hooks = HookRunner()
         self._zeros = np.zeros((self.n_dof, self.n_dof))
         self._omega_jac = None       # Omega at the last Jacobian update
         self.mbs = None
@@ -94,8 +101,8 @@ class RotorModel:
         self._push_matrices()
 
     # ---- hooks -------------------------------------------------------------------------
-    def add_force(self, force, jacobian=None):
-        """Register a force on the rotor.
+    def add_force(self, force, jacobian=None, threadSafe=False):
+        """Register a force on the rotor; returns its index.
 
         ``force(t, q, q_t) -> (dofs, f)``: ``q``, ``q_t`` are ndarrays over all rotor dofs
         (do not modify them), ``dofs`` an int array of object-local dof indices
@@ -106,6 +113,10 @@ class RotorModel:
         (len(dofs) x len(dofs)); or the string ``"numerical"`` for central differences over
         ``dofs`` (2 force calls per dof); or None (no contribution: Newton then relies on
         its iterations -- acceptable for weak forces only).
+
+        ``threadSafe``: the hook touches only its own state (and releases the interpreter
+        in its heavy part, as numba ``nogil`` kernels do), so it may run concurrently with
+        other thread-safe hooks (``hooks``); the bearing elements register their films so.
         """
         if not callable(force):
             raise ValueError(f"force must be callable f(t, q, q_t) -> (dofs, f), got {force!r}")
@@ -113,6 +124,9 @@ class RotorModel:
             raise ValueError("jacobian must be None, 'numerical' or a callable "
                              f"(t, q, q_t) -> (dofs, dfdq, dfdq_t), got {jacobian!r}")
         self._forces.append((force, jacobian))
+        self._safe.append(bool(threadSafe))
+        self._force_hooks = [f for f, _ in self._forces]
+        self._jacobian_hooks = [_jacobian_hook(f, j) for f, j in self._forces]
         self._install_user_functions()
         return len(self._forces) - 1
 
@@ -146,8 +160,7 @@ class RotorModel:
                 f[ix + 1] += me * (w2 * s - dom * c)
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
-            for force, _ in self._forces:
-                dofs, fh = force(t, q, q_t)
+            for dofs, fh in self.hooks.run(self._force_hooks, self._safe, t, q, q_t):
                 f[dofs] += fh
         return f
 
@@ -181,13 +194,10 @@ class RotorModel:
             J = (fODE2 * dom + fODE2_t * om) * self.G
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
-            for force, jac in self._forces:
-                if jac is None:
+            for res in self.hooks.run(self._jacobian_hooks, self._safe, t, q, q_t):
+                if res is None:
                     continue
-                if jac == "numerical":
-                    dofs, dfq, dfv = _numerical_jacobian(force, t, q, q_t)
-                else:
-                    dofs, dfq, dfv = jac(t, q, q_t)
+                dofs, dfq, dfv = res
                 J[np.ix_(dofs, dofs)] -= fODE2 * np.asarray(dfq) + fODE2_t * np.asarray(dfv)
         return J
 
@@ -277,6 +287,15 @@ class RotorModel:
                                                    configuration=configuration)
                             for n in list(self.nodes) + self.body_nodes])
         return q, v
+
+
+def _jacobian_hook(force, jacobian):
+    """The Jacobian callable of a registered force (None: a hook that returns None)."""
+    if jacobian is None:
+        return lambda t, q, q_t: None
+    if jacobian == "numerical":
+        return lambda t, q, q_t: _numerical_jacobian(force, t, q, q_t)
+    return jacobian
 
 
 def _numerical_jacobian(force, t, q, q_t):
@@ -533,9 +552,16 @@ def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonToleran
     return s
 
 
-def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.GeneralizedAlpha):
+def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.GeneralizedAlpha,
+               heldDifferences=True):
     """Check the settings against what is known to fail with Python force functions, then
-    ``mbs.SolveDynamic``. Returns the solver's success flag."""
+    ``mbs.SolveDynamic``. Returns the solver's success flag.
+
+    ``heldDifferences``: the bearings' Newton Jacobians from finite-difference solves that
+    start at the base solve's fields (about half the film iterations, derivatives good to
+    1e-4 .. 2e-2; see ``elements._coupling.held_differences``); False: from the accepted
+    history like the trial solves (derivatives good to ~1e-7).
+    """
     implicit = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
     if solverType not in implicit:
         raise ValueError(f"solverType must be implicit (GeneralizedAlpha or "
@@ -546,4 +572,7 @@ def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.General
                          "user functions (2 threads hung); parallelise inside numba instead")
     if not mbs.systemIsConsistent:
         mbs.Assemble()
-    return mbs.SolveDynamic(simulationSettings, solverType=solverType)
+    if not heldDifferences:
+        return mbs.SolveDynamic(simulationSettings, solverType=solverType)
+    with held_differences(mbs):
+        return mbs.SolveDynamic(simulationSettings, solverType=solverType)

@@ -84,6 +84,9 @@ class FilmHistory:
                     np.zeros(shape), np.zeros(shape), np.zeros((2, n1, n2)), np.zeros(4))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
+        self._p_hold = np.empty(shape)
+        self._F_hold = np.ones(shape)
+        self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
         self._dt_before = float("inf")     # the accepted step before that one
@@ -132,8 +135,39 @@ class FilmHistory:
                 f"{o[self._OUT_RESIDUAL]:.3e}",
                 o[self._OUT_UPDATE], o[self._OUT_RESIDUAL], int(o[self._OUT_ITER]))
 
+    def hold_start(self):
+        """Start the following solves from the last solve's fields, not from the accepted
+        history, until ``release_start()``.
+
+        For the finite-difference columns of a Newton Jacobian: their states lie a
+        perturbation away from the last solve's, so they converge in about half the
+        iterations (semi-floating-ring bench: 6.5 -> 3.6). The price is accuracy: solves
+        that all start from the accepted history follow the same iterations, so their
+        errors cancel in the difference (derivatives good to ~1e-7), while a held solve
+        stops on its update criterion at an error of a few tolerances, which is 1e-4 to
+        2e-2 of a difference (worst seen: a thrust film's squeeze damping, tests/
+        test_bearing_elements.py). Newton does not notice (same iterations per step);
+        a linearisation would, hence the elements use it only inside time integration
+        (elements._coupling.held_differences). Trial states of the integrator always start
+        from the accepted history, so the loads stay a function of the state.
+        """
+        if not self._solved:
+            raise RuntimeError("hold_start() before any solve")
+        self._p_hold[:] = self._p
+        self._F_hold[:] = self._F
+        self._held = True
+
+    def release_start(self):
+        """Back to solves that start from the accepted history (see ``hold_start``)."""
+        self._held = False
+        self._ext[3] = 0.0
+
     def _prepare_step(self, dt):
         """Set 1/dt and the warm-start extrapolation factor of the next solve."""
+        if self._held:
+            self._p[:] = self._p_hold
+            self._F[:] = self._F_hold
+            self._ext[3] = 1.0
         self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
         self._dt_trial = dt
         order = self.extrapolate
@@ -163,6 +197,7 @@ class FilmHistory:
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
+        self.release_start()
         self._update_frozen_operator()
 
     def _update_frozen_operator(self):
@@ -217,6 +252,7 @@ class FilmHistory:
         self._n_commits = 0
         self._ext[1] = 0.0
         self._frozen = None
+        self.release_start()
 
     def get_state(self):
         """Copy of the committed film state (pressure, fraction, temperature, history)."""
@@ -246,6 +282,7 @@ class FilmHistory:
         self._dt_before = float(state.get("dt_before", float("inf")))
         self._n_commits = int(state.get("n_commits", 0))
         op = state.get("operator")
+        self.release_start()
         self._ext[1] = 0.0
         self._frozen = None
         if op is not None:

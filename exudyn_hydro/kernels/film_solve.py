@@ -213,7 +213,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     The trial field starts from the accepted one, extrapolated in time from the last
     three accepted fields (_warm_start; ext[0] = ext[2] = 0: no extrapolation). It depends
     on the accepted history and dt only, so every trial of one time step still starts
-    from the same field. A
+    from the same field; ext[3] != 0: from p, F as they are (a Jacobian's difference
+    solves, FilmHistory.hold_start). A
     two-phase solve that diverges (the update grows 1000-fold over its best) or stalls
     (no halving of the best update in TWO_PHASE_NO_PROGRESS iterations, or more than
     TWO_PHASE_STALL in all) restarts from that same field with half the relaxation,
@@ -240,8 +241,15 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         if not open_hi:
             g2[i, n2] = 0.0
             c2[i, n2] = 0.0
-    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, model == MODEL_TWO_PHASE,
-                p_floor)
+    if ext[3] == 0.0:
+        _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, model == MODEL_TWO_PHASE,
+                    p_floor)
+    else:
+        # held start (FilmHistory.hold_start): p, F as the caller left them; restarts
+        # below still go back to the accepted history's warm start
+        for i in range(n1):
+            for j in range(n2):
+                dF[i, j] = 0.0
     inv_dt = prm[13]
     tol = prm[11]
     max_iter = int(prm[12])

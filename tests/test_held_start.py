@@ -1,0 +1,112 @@
+"""Held start of the finite-difference solves of a Jacobian (FilmHistory.hold_start).
+
+The columns of a film Jacobian are solves a perturbation (1e-5 of the clearance) away from
+the base solve. Started from the base solve's fields they need a fraction of the
+iterations, and the difference quotient must still be the derivative: it is checked
+against one from solves at tolerance 1e-13. The trial solves of the integrator must not
+notice: after release (explicitly or by a commit) a solve equals, bit for bit, the same
+solve of a film that never held.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import exudyn_hydro as eh
+from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm
+
+C = 15e-6
+DT = 1e-4
+
+
+def film(model):
+    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=C)
+    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
+                            z_start=-0.003, z_end=0.003)
+    f = eh.JournalFilm(geo, lub, n_circ=48, n_axial=12, cavitation=model, supply=(groove,))
+    f.tolerance = 1e-7
+    return f
+
+
+def settled(model):
+    """A film with a few committed steps and the kinematics of the next trial."""
+    f = film(model)
+    kin = f.kinematics(omega_journal=2000.0)
+    kin[0], kin[1], kin[4] = 0.5 * C, 0.1 * C, 1e-3
+    for _ in range(4):
+        f.solve_kin(kin, DT)
+        f.commit()
+    kin[0] += 0.01 * C
+    return f, kin
+
+
+@pytest.mark.parametrize("model", ["half-sommerfeld", "two-phase", "jfo"])
+def test_held_difference_is_the_derivative_in_fewer_iterations(model):
+    f, kin = settled(model)
+    hx = 1e-5 * C
+    base = f.solve_kin(kin, DT)[:2].copy()
+    it_base = f.out[10]
+    f.hold_start()
+    kin[0] += hx
+    held = f.solve_kin(kin, DT)[:2].copy()
+    it_held = f.out[10]
+    f.release_start()
+    it_free = f.solve_kin(kin, DT)[10]     # the same state from the accepted history
+    kin[0] -= hx
+    f.tolerance = 1e-13
+    ref0 = f.solve_kin(kin, DT)[:2].copy()
+    kin[0] += hx
+    ref = (f.solve_kin(kin, DT)[:2] - ref0) / hx
+    err = np.abs((held - base) / hx - ref).max() / np.abs(ref).max()
+    # a held start from an unrelated field would leave errors ~ tol / 1e-5 = 1e-2
+    assert err < 2e-3, err
+    assert it_held <= 0.5 * it_free and it_free == it_base, (it_held, it_free, it_base)
+
+
+@pytest.mark.parametrize("release", ["release_start", "commit"])
+def test_after_release_solves_are_a_function_of_the_state(release):
+    """f holds, solves a perturbed state and releases (or commits); g does the same and
+    releases explicitly (or never held): their next solves must be identical."""
+    f, kin = settled("two-phase")
+    g, _ = settled("two-phase")
+    k2 = kin.copy()
+    k2[1] += 1e-3 * C
+    for x in (f, g):
+        x.solve_kin(kin, DT)
+        x.hold_start()
+        x.solve_kin(k2, DT)
+        getattr(x, release)()
+    g.release_start()
+    out_f = f.solve_kin(kin, DT).copy()
+    out_g = g.solve_kin(kin, DT).copy()
+    assert np.array_equal(out_f, out_g)
+    assert np.array_equal(f.pressure, g.pressure)
+    if release == "release_start":     # and equal to a film that never held
+        h, _ = settled("two-phase")
+        assert np.array_equal(h.solve_kin(kin, DT), out_f)
+
+
+def test_held_start_thrust_film():
+    d = math.radians
+    geo = ThrustPadGeometry(8, 6e-3, 12e-3, d(9), 100e-6, d(27), 20e-6, d(9),
+                            feed_width=d(4.5), feed_radii=(6e-3, 8e-3))
+    t = ThrustFilm(geo, eh.DEFAULT_OIL, n_phi=12, n_r=6, clearance=15e-6,
+                   cavitation="two-phase")
+    t.tolerance = 1e-7
+    kin = np.array([1e-6, 1e-5, 5e-6, 0.0, 0.0, 0.0, 15000.0, 0.0])
+    for _ in range(3):
+        t.solve_kin(kin, DT)
+        t.commit()
+    kin[1] += 1e-6
+    t.solve_kin(kin, DT)
+    it_free = t.out[t._OUT_ITER]
+    t.hold_start()
+    kin[0] += 1e-10
+    t.solve_kin(kin, DT)
+    assert t.out[t._OUT_ITER] <= 0.5 * it_free
+
+
+def test_hold_before_a_solve_is_an_error():
+    with pytest.raises(RuntimeError, match="before any solve"):
+        film("half-sommerfeld").hold_start()
