@@ -459,3 +459,29 @@ def test_bad_input_errors():
     settings.parallel.numberOfThreads = 2
     with pytest.raises(ValueError, match="numberOfThreads"):
         SolveRotor(mbs, settings)
+
+
+def test_slow_step_renews_an_old_jacobian():
+    """pre_step asks Exudyn for a fresh Jacobian after a step with slow_step_calls force
+    calls, but only once the Jacobian is jacobian_min_age steps old."""
+    from exudyn_hydro.rotor import ConstantSpeed
+    from exudyn_hydro.elements import CreateRotor
+
+    class FakeMbs:
+        solverSignalJacobianUpdate = False
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    rot = Rotor(node_z=(0.0,), sections=(), disks=(Disk(0, 1.0, 1e-3, 1e-3),))
+    model = CreateRotor(mbs, rot, ConstantSpeed(100.0))["model"]
+    model.slow_step_calls, model.jacobian_min_age = 4, 3
+    fake = FakeMbs()
+    signals = []
+    for calls, jac in [(4, 1), (2, 0), (4, 0), (4, 0), (4, 0), (3, 0), (4, 0)]:
+        model.force_calls += calls
+        model.jacobian_calls += jac
+        fake.solverSignalJacobianUpdate = False
+        model.pre_step(fake, 0.0)
+        signals.append(fake.solverSignalJacobianUpdate)
+    # ages 0, 1, 2, 3 (slow: renew), 4, 5 (fast step), 6 (slow, no Jacobian came: renew)
+    assert signals == [False, False, False, True, True, False, True]

@@ -39,6 +39,16 @@ __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction"
            "RotorSimulationSettings", "SolveRotor"]
 
 _ROTOR_KEY = "exudyn_hydro"
+#: A step with this many force calls (3 Newton iterations) renews a Jacobian that is at
+#: least JACOBIAN_MIN_AGE steps old for the next step. Modified Newton otherwise keeps a
+#: Jacobian for as long as it converges within maxModifiedNewtonIterations: the Jeffcott
+#: bench kept the one of its violent start for hundreds of steps, contracting 0.25 per
+#: iteration instead of 0.004. scripts/bench_bearings.py, force calls per step (Jeffcott /
+#: semi-floating ring): never 4.26 / 4.29; (4, 20) 2.94 / 4.12; (4, 5) 2.83 / 3.65 (0.185
+#: Jacobians per step, whose held-start columns cost about half a trial solve each);
+#: (5, 5) 3.29 / 3.88. The run-up (Omega-driven renewals already) is unchanged.
+SLOW_STEP_CALLS = 4
+JACOBIAN_MIN_AGE = 5
 
 
 class RotorModel:
@@ -75,6 +85,14 @@ class RotorModel:
         self.gravity = np.zeros(3)
         self.force_calls = 0
         self.jacobian_calls = 0
+        self._calls_mark = 0
+        self._jac_mark = 0
+        self._jac_age = 0
+        #: Force calls in one step from which the next step starts with a fresh Jacobian
+        #: (None: never); see ``pre_step``.
+        self.slow_step_calls = SLOW_STEP_CALLS
+        #: Steps a Jacobian is kept at least before ``slow_step_calls`` renews it.
+        self.jacobian_min_age = JACOBIAN_MIN_AGE
 
     # ---- matrices that Exudyn holds --------------------------------------------------
     @property
@@ -202,8 +220,22 @@ class RotorModel:
         return J
 
     def pre_step(self, mbs, t):
-        """Ask for a Jacobian update when Omega has moved by more than ``jacobian_update``
-        (relative) since the last one (modified Newton keeps the Jacobian otherwise)."""
+        """Ask for a Jacobian update (modified Newton keeps the Jacobian otherwise) when
+        Omega has moved by more than ``jacobian_update`` (relative) since the last one, or
+        when the last step needed ``slow_step_calls`` force calls or more (a stale
+        Jacobian: Newton contracts by ~0.25 per iteration instead of ~0.004) and the
+        Jacobian is at least ``jacobian_min_age`` steps old."""
+        calls = self.force_calls - self._calls_mark
+        self._calls_mark = self.force_calls
+        if self.jacobian_calls != self._jac_mark:
+            self._jac_mark = self.jacobian_calls
+            self._jac_age = 0
+        else:
+            self._jac_age += 1
+        if (self.slow_step_calls is not None and calls >= self.slow_step_calls
+                and self._jac_age >= self.jacobian_min_age):
+            mbs.solverSignalJacobianUpdate = True
+            return True
         if self._const or self.jacobian_update is None or self._omega_jac is None:
             return True
         om = self.speed_profile.omega(t)
@@ -428,8 +460,7 @@ def CreateRotor(mbs, rotor, speedProfile, gravity=(0.0, 0.0, 0.0), rayleighDampi
     model.mbs, model.object, model.nodes = mbs, obj, nodes
     model.gravity = g
     model._install_user_functions()
-    if not model._const:
-        AddStepFunction(mbs, preStep=model.pre_step)
+    AddStepFunction(mbs, preStep=model.pre_step)
     return {"nodes": nodes, "object": obj, "markers": markers, "model": model,
             "rotor": rotor}
 
