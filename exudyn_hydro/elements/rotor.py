@@ -44,11 +44,12 @@ _ROTOR_KEY = "exudyn_hydro"
 #: Jacobian for as long as it converges within maxModifiedNewtonIterations: the Jeffcott
 #: bench kept the one of its violent start for hundreds of steps, contracting 0.25 per
 #: iteration instead of 0.004. scripts/bench_bearings.py, force calls per step (Jeffcott /
-#: semi-floating ring): never 4.26 / 4.29; (4, 20) 2.94 / 4.12; (4, 5) 2.83 / 3.65 (0.185
-#: Jacobians per step, whose held-start columns cost about half a trial solve each);
-#: (5, 5) 3.29 / 3.88. The run-up (Omega-driven renewals already) is unchanged.
+#: semi-floating ring), with film evaluations per film and step: never 4.26 / 4.29 (4.26 /
+#: 4.85); (4, 5) 2.83 / 3.65 (2.90 / 5.06: 0.185 Jacobians per step); (4, 10) 2.82 / 3.84
+#: (2.90 / 4.71); (4, 20) 2.94 / 4.12; (5, 5) 3.29 / 3.88. The run-up renews on Omega
+#: already; its counts do not change.
 SLOW_STEP_CALLS = 4
-JACOBIAN_MIN_AGE = 5
+JACOBIAN_MIN_AGE = 10
 
 
 class RotorModel:
