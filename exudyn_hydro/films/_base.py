@@ -6,11 +6,20 @@ import numpy as np
 from .. import constants as C
 from .._checks import check_open_unit
 from ..kernels import multigrid as MG
-from ..kernels.film_solve import build_full_film_operator
+from ..kernels.film_solve import build_full_film_operator, third_difference
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
 #: slowed down (its state drifts from the current one).
 FREEZE_MAX_AGE = 50
+
+
+#: A cubic warm start (extrapolate order 3) is used only while the accepted fields' third
+#: difference (film_solve.third_difference) exceeds this many tolerances; below it the
+#: difference is solve noise, which the cubic amplifies: at orbit steps of 1e-3 / 3e-3 /
+#: 1e-2 / 3e-2 / 0.1 rad (64x16, tol 1e-7) it is 1.5e-7 / 1.4e-7 / 6e-7 / 2.5e-5 / 3.7e-4,
+#: and the cubic takes half-Sommerfeld solves from 1.3 / - / 3.0 / 4.6 / 7.8 iterations
+#: (quadratic) to 2.1 / - / 2.1 / 3.0 / 6.9.
+CUBIC_GATE = 3.0
 
 
 class FilmConvergenceError(RuntimeError):
@@ -23,24 +32,42 @@ class FilmConvergenceError(RuntimeError):
         self.iterations = iterations
 
 
-def extrapolation_weights(order, n_commits, dt, h1, h2):
-    """(c1, c2) of the warm start p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2).
+def extrapolation_weights(order, n_commits, dt, h1, h2, h3=float("inf")):
+    """(c1, c2, c3) of the warm start
+    p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2) + c3 (p_n-2 - p_n-3).
 
-    Lagrange extrapolation to t_n + dt from the accepted fields at t_n, t_n - h1 and
-    t_n - h1 - h2 (s) of the given polynomial order (2, 1, or 0: none), lowered to what
-    the history holds; none where a step is infinite (steady) or where dt is more than
-    twice the last step (a guess, not an extrapolation). Equal steps: (2, -1) at order 2,
-    (1, 0) at order 1.
+    Lagrange extrapolation to t_n + dt from the accepted fields at t_n, t_n - h1,
+    t_n - h1 - h2 and t_n - h1 - h2 - h3 (s) of the given polynomial order (3, 2, 1, or 0:
+    none), lowered to what the history holds and to where neighbouring steps differ by at
+    most a factor 2; none where a step is infinite (steady) or where dt is more than twice
+    the last step (a guess, not an extrapolation). Equal steps: (1, 0, 0) at order 1,
+    (2, -1, 0) at order 2, (3, -3, 1) at order 3.
     """
     inf = float("inf")
     order = min(order, n_commits - 1)
     if order < 1 or dt == inf or h1 == inf or dt > 2.0 * h1:
-        return 0.0, 0.0
-    if order < 2 or h2 == inf or h2 > 2.0 * h1 or h1 > 2.0 * h2:
-        return dt / h1, 0.0
-    l1 = -dt * (dt + h1 + h2) / (h1 * h2)
-    l2 = dt * (dt + h1) / ((h1 + h2) * h2)
-    return -(l1 + l2), -l2
+        return 0.0, 0.0, 0.0
+    steps = [h1]
+    for h in (h2, h3)[:order - 1]:
+        if h == inf or h > 2.0 * steps[-1] or steps[-1] > 2.0 * h:
+            break
+        steps.append(h)
+    # nodes relative to t_n, evaluated at dt
+    tau = [0.0]
+    for h in steps:
+        tau.append(tau[-1] - h)
+    L = []
+    for k, tk in enumerate(tau):
+        w = 1.0
+        for m, tm in enumerate(tau):
+            if m != k:
+                w *= (dt - tm) / (tk - tm)
+        L.append(w)
+    L += [0.0] * (4 - len(L))
+    c3 = -L[3]
+    c2 = c3 - L[2]
+    c1 = c2 - L[1]
+    return c1, c2, c3
 
 
 class FilmHistory:
@@ -81,7 +108,7 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros((2, n1, n2)), np.zeros(4))
+                    np.zeros(shape), np.zeros(shape), np.zeros((3, n1, n2)), np.zeros(5))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._p_hold = np.empty(shape)
@@ -90,6 +117,8 @@ class FilmHistory:
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
         self._dt_before = float("inf")     # the accepted step before that one
+        self._dt_before2 = float("inf")    # and the one before that
+        self._third = 0.0                  # third difference of the accepted fields
         self._n_commits = 0
         self._freeze_age = 0
         self._freeze_iters = 0
@@ -103,14 +132,17 @@ class FilmHistory:
         #: set False to build them in every solve.
         self.freeze = True
         #: Extrapolate the warm start in time from the last accepted fields (transient
-        #: steps of similar size): polynomial order 2 (three fields), 1, or 0 / False (start
-        #: every step from the last accepted field itself); True: order 2, but 1 for the
-        #: two-phase model. Iterations per solve at tol 1e-7 along a whirl orbit of a 64x16
-        #: film, orbit steps 1e-3 / 1e-2 / 0.06 / 0.126 rad (scripts/bench_films.py
-        #: --orbit-step): half-Sommerfeld 2.0 / 5.4 / 7.8 / 8.9 with order 1, 1.3 / 3.0 /
-        #: 6.6 / 7.9 with order 2; JFO 2.2 / 4.8 / 7.6 / 11.4 and 2.3 / 4.4 / 7.4 / 10.3;
-        #: two-phase 2.3 / 5.7 / 11.4 / 17.5 and 1.9 / 6.2 / 13.6 / 17.6 (the quadratic
-        #: overshoots across the saturation kink of F(p)).
+        #: steps of similar size): polynomial order 3 (four fields; used only while the
+        #: fields' third difference is above CUBIC_GATE tolerances, else 2), 2, 1, or 0 /
+        #: False (start every step from the last accepted field itself); True: 3 for the
+        #: full-film models, 2 for Swift-Stieber and JFO, 1 for two-phase. Iterations per
+        #: solve at tol 1e-7 along a whirl orbit of a 64x16 film, orbit steps 1e-3 / 1e-2 /
+        #: 3e-2 / 0.1 rad (scripts/bench_films.py --orbit-step), orders 1 / 2 / 3 (ungated):
+        #: half-Sommerfeld 2.0 / 5.6 / 6.8 / 8.7, 1.3 / 3.0 / 4.6 / 7.8, 2.1 / 2.1 / 3.0 / 6.9;
+        #: JFO 2.2 / 5.0 / 5.9 / 9.9, 2.3 / 4.5 / 5.6 / 9.2, 2.4 / 4.8 / 5.7 / 9.3;
+        #: Swift-Stieber 1.8 / 5.0 / 5.8 / 7.2, 1.7 / 3.3 / 4.4 / 6.5, 2.3 / 3.4 / 4.0 / 6.0;
+        #: two-phase 2.3 / 5.2 / 6.3 / 8.3, 1.8 / 5.1 / 6.2 / 8.6, 2.4 / 5.3 / 6.6 / 8.7
+        #: (beyond order 1 it overshoots across the saturation kink of F(p)).
         self.extrapolate = True
         self._solved = False
 
@@ -172,9 +204,14 @@ class FilmHistory:
         self._dt_trial = dt
         order = self.extrapolate
         if order is True:
-            order = 1 if self.model == C.Cavitation.TWO_PHASE else 2
-        self._ext[0], self._ext[2] = extrapolation_weights(
-            int(order), self._n_commits, dt, self._dt_accepted, self._dt_before)
+            order = {C.Cavitation.TWO_PHASE: 1, C.Cavitation.REYNOLDS: 2,
+                     C.Cavitation.JFO: 2}.get(self.model, 3)
+        if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
+            order = 2
+        ext = self._ext
+        ext[0], ext[2], ext[4] = extrapolation_weights(
+            int(order), self._n_commits, dt, self._dt_accepted, self._dt_before,
+            self._dt_before2)
 
     @property
     def tolerance(self):
@@ -190,13 +227,17 @@ class FilmHistory:
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
+        self._p_prev[2] = self._p_prev[1]
         self._p_prev[1] = self._p_prev[0]
         self._p_prev[0] = self._p_acc
         self._p_acc[:] = self._p
         self._F_acc[:] = self._F
+        self._dt_before2 = self._dt_before
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
+        if self._n_commits >= 4:
+            self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
         self._update_frozen_operator()
 
@@ -250,6 +291,7 @@ class FilmHistory:
         if self.model == C.Cavitation.TWO_PHASE:
             self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
         self._n_commits = 0
+        self._third = 0.0
         self._ext[1] = 0.0
         self._frozen = None
         self.release_start()
@@ -258,8 +300,11 @@ class FilmHistory:
         """Copy of the committed film state (pressure, fraction, temperature, history)."""
         return {"pressure": self._p_acc.copy(), "fraction": self._F_acc.copy(),
                 "temperature": self._T.copy(), "pressure_previous": self._p_prev[0].copy(),
-                "pressure_before": self._p_prev[1].copy(), "dt_accepted": self._dt_accepted,
-                "dt_before": self._dt_before, "n_commits": self._n_commits,
+                "pressure_before": self._p_prev[1].copy(),
+                "pressure_before2": self._p_prev[2].copy(), "dt_accepted": self._dt_accepted,
+                "dt_before": self._dt_before, "dt_before2": self._dt_before2,
+                "third_difference": self._third,
+                "n_commits": self._n_commits,
                 "operator": self._operator_state()}
 
     def _operator_state(self):
@@ -278,8 +323,11 @@ class FilmHistory:
         self.set_temperature(state["temperature"])
         self._p_prev[0] = state.get("pressure_previous", state["pressure"])
         self._p_prev[1] = state.get("pressure_before", self._p_prev[0])
+        self._p_prev[2] = state.get("pressure_before2", self._p_prev[1])
         self._dt_accepted = float(state.get("dt_accepted", float("inf")))
         self._dt_before = float(state.get("dt_before", float("inf")))
+        self._dt_before2 = float(state.get("dt_before2", float("inf")))
+        self._third = float(state.get("third_difference", 0.0))
         self._n_commits = int(state.get("n_commits", 0))
         op = state.get("operator")
         self.release_start()

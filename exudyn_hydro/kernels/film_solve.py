@@ -174,19 +174,46 @@ def _frozen_fits(g1, g2, fixed, Li, Lj):
 
 
 @jit
+def third_difference(p_acc, p_prev, fixed):
+    """max |p_n - 3 p_n-1 + 3 p_n-2 - p_n-3| over the free cells, relative to the span of
+    p_n (-): the error a quadratic warm start leaves, which a cubic one removes (at equal
+    steps); near the solve tolerance it is noise, which the cubic amplifies."""
+    n1, n2 = p_acc.shape
+    p1 = p_prev[0]
+    p2 = p_prev[1]
+    p3 = p_prev[2]
+    big = 0.0
+    lo = p_acc[0, 0]
+    hi = lo
+    for i in range(n1):
+        for j in range(n2):
+            pa = p_acc[i, j]
+            lo = pa if pa < lo else lo
+            hi = pa if pa > hi else hi
+            if fixed[i, j] < 0:
+                d = abs(pa - 3.0 * p1[i, j] + 3.0 * p2[i, j] - p3[i, j])
+                big = d if d > big else big
+    return big / (hi - lo) if hi > lo else 0.0
+
+
+@jit
 def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor):
     """Trial field from the accepted ones, extrapolated in time:
-    p = p_acc + ext[0] (p_acc - p_prev[0]) + ext[2] (p_prev[0] - p_prev[1]) (p_prev[0], [1]:
-    the fields accepted one and two steps earlier; ext from FilmHistory._prepare_step),
-    supply cells at their pressure, F = F_acc (two-phase: a negative extrapolated pressure
-    is replaced by half the accepted one). p_floor > -inf (the complementarity models'
-    cavitation pressure): only cells pressurised in all three accepted fields are
-    extrapolated, and not below p_floor, so the trial's cavitated set is the accepted one."""
+    p = p_acc + ext[0] (p_acc - p_prev[0]) + ext[2] (p_prev[0] - p_prev[1])
+        + ext[4] (p_prev[1] - p_prev[2])
+    (p_prev[0], [1], [2]: the fields accepted one, two and three steps earlier; ext from
+    FilmHistory._prepare_step), supply cells at their pressure, F = F_acc (two-phase: a
+    negative extrapolated pressure is replaced by half the accepted one). p_floor > -inf
+    (the complementarity models' cavitation pressure): only cells pressurised in all four
+    accepted fields are extrapolated, and not below p_floor, so the trial's cavitated set
+    is the accepted one."""
     n1, n2 = p.shape
     c1 = ext[0]
     c2 = ext[2]
+    c3 = ext[4]
     p1 = p_prev[0]
     p2 = p_prev[1]
+    p3 = p_prev[2]
     for i in range(n1):
         for j in range(n2):
             if fixed[i, j] >= 0:
@@ -195,8 +222,9 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
                 pa = p_acc[i, j]
                 pb = p1[i, j]
                 pc = p2[i, j]
-                on = pa > p_floor and pb > p_floor and pc > p_floor
-                pn = pa + ((c1 * (pa - pb) + c2 * (pb - pc)) if on else 0.0)
+                pd = p3[i, j]
+                on = pa > p_floor and pb > p_floor and pc > p_floor and pd > p_floor
+                pn = pa + ((c1 * (pa - pb) + c2 * (pb - pc) + c3 * (pc - pd)) if on else 0.0)
                 p[i, j] = pn if pn > p_floor else p_floor
                 if pn < 0.0 and two_phase:
                     p[i, j] = 0.5 * pa
