@@ -9,7 +9,8 @@ compare settings). ``--max-mod`` overrides maxModifiedNewtonIterations, ``--film
 the films' tolerance. A benchmark, not a test:
 
     python scripts/bench_runup_newton.py [--level V1] [--max-mod 3] [--film-tol 1e-7]
-                                         [--end 0.8] [--json out.json]
+                                         [--end 0.8] [--steps-per-rev 50] [--rho 0.6]
+                                         [--json out.json]
 """
 import argparse
 import json
@@ -31,7 +32,7 @@ from exudyn_hydro.elements import AddStepFunction  # noqa: E402
 WINDOWS = ((0.05, 0.3), (0.5, 0.8))
 
 
-def run(level, max_mod, film_tol, end):
+def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
     """Counters per step in WINDOWS (clipped to ``end``), wall time (s), end amplitudes."""
     if max_mod is not None:
         orig = RU.RotorSimulationSettings
@@ -40,7 +41,7 @@ def run(level, max_mod, film_tol, end):
             k["maxModifiedNewtonIterations"] = max_mod
             return orig(*a, **k)
         RU.RotorSimulationSettings = settings
-    step = 2 * math.pi / tc.OMEGA_MAX / 50          # as models.turbocharger.compute
+    step = 2 * math.pi / tc.OMEGA_MAX / steps_per_rev   # 50: as models.turbocharger.compute
     m = tc.build(level, LinearRunUp(0.1 * tc.OMEGA_MAX, tc.OMEGA_MAX, 2.0), True)
     if film_tol is not None:
         for b in m["bearings"].values():
@@ -49,7 +50,8 @@ def run(level, max_mod, film_tol, end):
                     f.tolerance = film_tol
     s = RU.RunUpSettings(stepSize=step, outputPeriod=2 * step, progress=False,
                          resultPath=os.path.join(tempfile.mkdtemp(), "newton"),
-                         staticGuess=0.5, endTime=end)
+                         staticGuess=0.5, endTime=end,
+                         **({} if rho is None else {"spectralRadius": rho}))
     ru = RU.RunUp(m["mbs"], m["rotor"], s, stations={"compressor": m["stations"]["compressor"]},
                   bearings=m["bearings"])
     model = m["rotor"]["model"]
@@ -66,7 +68,8 @@ def run(level, max_mod, film_tol, end):
     ru.run()
     wall = time.perf_counter() - wall
     r = np.array(rows)
-    out = {"level": level, "max_mod": max_mod, "film_tol": film_tol, "wall_s": wall}
+    out = {"level": level, "max_mod": max_mod, "film_tol": film_tol, "wall_s": wall,
+           "steps_per_rev": steps_per_rev}
     for a, b in WINDOWS:
         sel = (r[:, 0] > a) & (r[:, 0] < min(b, end))
         if sel.sum() < 2:
@@ -74,7 +77,8 @@ def run(level, max_mod, film_tol, end):
         d = r[sel][-1] - r[sel][0]
         n = sel.sum() - 1
         out[f"{a}-{b} s"] = {"force_calls": d[1] / n, "jacobians": d[2] / n,
-                             "film_solves": d[3] / n}
+                             "film_solves": d[3] / n,
+                             "film_solves_per_ms": d[3] / (r[sel][-1, 0] - r[sel][0, 0]) * 1e-3}
     last = r[:, 0] > end - 0.05
     out["compressor_orbit_ptp_m"] = [float(np.ptp(r[last, 4])), float(np.ptp(r[last, 5]))]
     return out
@@ -86,14 +90,20 @@ def main():
     ap.add_argument("--max-mod", type=int, default=None)
     ap.add_argument("--film-tol", type=float, default=None)
     ap.add_argument("--end", type=float, default=0.8)
+    ap.add_argument("--steps-per-rev", type=int, default=50,
+                    help="time steps per revolution at the end speed (the model's 50)")
+    ap.add_argument("--rho", type=float, default=None,
+                    help="generalized-alpha spectral radius (default: RunUpSettings')")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
-    res = run(a.level, a.max_mod, a.film_tol, a.end)
-    print(f"turbocharger {a.level} (coarse), run-up to {a.end} s: wall {res['wall_s']:.0f} s")
+    res = run(a.level, a.max_mod, a.film_tol, a.end, a.steps_per_rev, a.rho)
+    print(f"turbocharger {a.level} (coarse), {a.steps_per_rev} steps per revolution, run-up "
+          f"to {a.end} s: wall {res['wall_s']:.0f} s")
     for k, v in res.items():
         if isinstance(v, dict):
             print(f"  {k}: {v['force_calls']:.2f} force calls, {v['jacobians']:.3f} "
-                  f"Jacobians, {v['film_solves']:.1f} film solves per step")
+                  f"Jacobians, {v['film_solves']:.1f} film solves per step, "
+                  f"{v['film_solves_per_ms']:.0f} per ms simulated")
     print(f"  compressor orbit (last 0.05 s): {res['compressor_orbit_ptp_m'][0]:.4e} x "
           f"{res['compressor_orbit_ptp_m'][1]:.4e} m peak to peak")
     if a.json:
