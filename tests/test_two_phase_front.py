@@ -10,6 +10,8 @@ from exudyn_hydro.kernels.reynolds import _apply_update, KINK_EPS
 from exudyn_hydro.kernels.two_phase import fraction_and_slope
 from exudyn_hydro.kernels.multigrid import _held_face, FOLLOW_TWO_PHASE, FOLLOW_NONE
 
+from orbits import whirl_orbit
+
 R0, ALPHA, P0, T0 = 0.0, 0.085, 1e5, 353.15
 P_SAT = (R0 + ALPHA) * P0 / ALPHA
 
@@ -74,20 +76,9 @@ def test_degassed_neighbour_follows_at_reformation_only():
 
 def _orbit(f, step, n, tol):
     f.tolerance = tol
-    whirl, e = 1000.0, 0.5 * 15e-6
-    dt = step / whirl
-    kin = f.kinematics(omega_journal=2000.0)
-    its, forces = [], []
-    for k in range(n):
-        a = whirl * k * dt
-        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
-        o = f.solve_kin(kin, dt)
-        assert o[13] == 1.0
-        its.append(o[10])
-        forces.append(o[:2].copy())
-        f.commit()
-    return np.array(its), np.array(forces)
+    its, outs = whirl_orbit(f, step, n)
+    assert np.all(outs[:, 13] == 1.0)
+    return its, outs[:, :2]
 
 
 def test_warm_two_phase_iterations_at_run_up_steps():

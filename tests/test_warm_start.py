@@ -15,6 +15,8 @@ import pytest
 import exudyn_hydro as eh
 from exudyn_hydro.films._base import extrapolation_weights
 
+from orbits import whirl_orbit
+
 
 def _extrapolate(weights, f):
     c1, c2, c3 = weights
@@ -57,19 +59,8 @@ def _orbit_iterations(extrapolate, step, n=40):
                        supply=(groove,))
     f.tolerance = 1e-7
     f.extrapolate = extrapolate
-    whirl, e = 1000.0, 0.5 * 15e-6
-    dt = step / whirl
-    kin = f.kinematics(omega_journal=2000.0)
-    its, outs = [], []
-    for k in range(n):
-        a = whirl * k * dt
-        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
-        out = f.solve_kin(kin, dt)
-        its.append(out[10])
-        outs.append(out.copy())
-        f.commit()
-    return np.array(its[10:]), np.array(outs)
+    its, outs = whirl_orbit(f, step, n)
+    return its[10:], outs
 
 
 def test_cubic_start_gated_by_the_third_difference():
