@@ -76,7 +76,7 @@ def solve_pocket(n2):
     solve_complementarity(p, F, dF, g1, c1, g2, c2, pb, pb, 1.0, 1.0, a, h, hdot, F_old, 0.0,
                           fixed, mask, PC, True, 1.6, 1.5, 1e-10, 200000, T,
                           np.zeros((8, n1)), np.zeros((8, n2)), stats,
-                          np.zeros((4, n2, n1)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
+                          np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
                           *mg_workspace(n1, n2))
     assert stats[3] == 1.0, stats
     cav = np.where(F[0] < 1 - 1e-9)[0]
