@@ -73,10 +73,10 @@ class RotorModel:
         self._unbalances = [(DOFS_PER_NODE * b.node, float(b.magnitude), float(b.angle))
                             for b in rotor.unbalances if b.magnitude > 0.0]
         self._forces = []            # list of (force, jacobian)
-        self._safe = []              # per force: may run on the second hook thread
+        self._safe = []              # per force: may run on a worker thread
         #: Evaluates the registered forces and Jacobians; the thread-safe ones (the
-        #: bearing elements' films) two at a time (``elements._threads``). Set
-        #: ``hooks.threads = 1`` to keep every hook on Exudyn's thread.
+        #: bearing elements' films) on ``hooks.threads`` threads (default 1, see
+        #: ``elements._threads``: on this project's 2-vCPU machines two gain little).
         self.hooks = HookRunner()
         self._zeros = np.zeros((self.n_dof, self.n_dof))
         self._omega_jac = None       # Omega at the last Jacobian update

@@ -140,7 +140,7 @@ class FilmHistory:
         #: 3e-2 / 0.1 rad (scripts/bench_films.py --orbit-step), orders 1 / 2 / 3 (ungated):
         #: half-Sommerfeld 2.0 / 5.6 / 6.8 / 8.7, 1.3 / 3.0 / 4.6 / 7.8, 2.1 / 2.1 / 3.0 / 6.9;
         #: JFO 2.2 / 5.0 / 5.9 / 9.9, 2.3 / 4.5 / 5.6 / 9.2, 2.4 / 4.8 / 5.7 / 9.3;
-        #: Swift-Stieber 1.8 / 5.0 / 5.8 / 7.2, 1.7 / 3.3 / 4.4 / 6.5, 2.3 / 3.4 / 4.0 / 6.0;
+        #: Swift-Stieber 1.7 / 5.0 / 5.8 / 7.2, 1.8 / 3.3 / 4.4 / 6.5, 1.9 / 3.4 / 4.0 / 6.0;
         #: two-phase 2.3 / 5.2 / 6.3 / 8.3, 1.8 / 5.1 / 6.2 / 8.6, 2.4 / 5.3 / 6.6 / 8.7
         #: (beyond order 1 it overshoots across the saturation kink of F(p)).
         self.extrapolate = True
@@ -202,16 +202,21 @@ class FilmHistory:
             self._ext[3] = 1.0
         self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
         self._dt_trial = dt
-        order = self.extrapolate
-        if order is True:
-            order = {C.Cavitation.TWO_PHASE: 1, C.Cavitation.REYNOLDS: 2,
-                     C.Cavitation.JFO: 2}.get(self.model, 3)
+        order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
             order = 2
         ext = self._ext
         ext[0], ext[2], ext[4] = extrapolation_weights(
             int(order), self._n_commits, dt, self._dt_accepted, self._dt_before,
             self._dt_before2)
+
+    def _extrapolation_order(self):
+        """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""
+        order = self.extrapolate
+        if order is True:
+            return {C.Cavitation.TWO_PHASE: 1, C.Cavitation.REYNOLDS: 2,
+                    C.Cavitation.JFO: 2}.get(self.model, 3)
+        return int(order)
 
     @property
     def tolerance(self):
@@ -236,7 +241,7 @@ class FilmHistory:
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
-        if self._n_commits >= 4:
+        if self._n_commits >= 4 and self._extrapolation_order() >= 3:
             self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
         self._update_frozen_operator()

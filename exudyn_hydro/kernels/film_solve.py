@@ -204,9 +204,9 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
     (p_prev[0], [1], [2]: the fields accepted one, two and three steps earlier; ext from
     FilmHistory._prepare_step), supply cells at their pressure, F = F_acc (two-phase: a
     negative extrapolated pressure is replaced by half the accepted one). p_floor > -inf
-    (the complementarity models' cavitation pressure): only cells pressurised in all four
-    accepted fields are extrapolated, and not below p_floor, so the trial's cavitated set
-    is the accepted one."""
+    (the complementarity models' cavitation pressure): only cells pressurised in every
+    accepted field the extrapolation uses are extrapolated, and not below p_floor, so the
+    trial's cavitated set is the accepted one."""
     n1, n2 = p.shape
     c1 = ext[0]
     c2 = ext[2]
@@ -223,7 +223,8 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
                 pb = p1[i, j]
                 pc = p2[i, j]
                 pd = p3[i, j]
-                on = pa > p_floor and pb > p_floor and pc > p_floor and pd > p_floor
+                on = (pa > p_floor and pb > p_floor and pc > p_floor
+                      and (c3 == 0.0 or pd > p_floor))
                 pn = pa + ((c1 * (pa - pb) + c2 * (pb - pc) + c3 * (pc - pd)) if on else 0.0)
                 p[i, j] = pn if pn > p_floor else p_floor
                 if pn < 0.0 and two_phase:
