@@ -266,6 +266,10 @@ def _pack(prefix, state, out):
     items = state.items() if isinstance(state, dict) else \
         ((f"#{i}", v) for i, v in enumerate(state))
     for k, v in items:
+        if v is None:
+            # left out: np.asarray(None) is an object array, which np.load refuses without
+            # pickle; the reader's state.get(k) gives None back
+            continue
         if isinstance(v, (dict, list, tuple)):
             _pack(f"{prefix}/{k}", v, out)
         else:
@@ -290,7 +294,12 @@ def _unpack(prefix, data):
             parts = key[len(p):].split("/")
             for part in parts[:-1]:
                 node = node.setdefault(part, {})
-            v = data[key]
+            try:
+                v = data[key]
+            except ValueError:
+                # an object array: a None that older checkpoints stored (e.g. the
+                # frozen operator of a two-phase film); read back as absent
+                continue
             node[parts[-1]] = v.item() if v.ndim == 0 else v
     return _listify(state)
 

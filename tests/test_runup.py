@@ -174,3 +174,40 @@ def test_bad_speed_profile_and_station(tmp_path):
         RunUp(mbs, items, settings(tmp_path / "x"), bearings={"b": object()})
     with pytest.raises(ValueError, match="CreateRotor"):
         RunUp(mbs, {"model": None}, settings(tmp_path / "x"))
+
+
+def test_resume_with_two_phase_films(tmp_path):
+    """A run-up on two-phase journal films resumes from its checkpoint and ends where the
+    uninterrupted run ends: the film states (two-phase: no frozen operator, a None in the
+    state) go through the npz checkpoint and back."""
+    from exudyn_hydro.elements import CreateJournalBearing
+    profile = LinearRunUp(200.0, 400.0, 0.02)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=30e-6)
+
+    def make():
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        rot = Rotor.uniform(0.4, 2, ShaftSection(0.02), disks=[Disk(1, 2.0, 0.01, 0.005)],
+                            unbalances=[Unbalance(1, 1e-5)])
+        items = CreateRotor(mbs, rot, profile, gravity=[0.0, -9.81, 0.0])
+        CreateLinearBearing(mbs, items, 1, 0.0, axialStiffness=1e6)
+        for st in (0, 2):
+            film = eh.JournalFilm(geo, eh.DEFAULT_OIL, n_circ=16, n_axial=4,
+                                  cavitation="two-phase")
+            CreateJournalBearing(mbs, items, st, film, name=f"b{st}")
+        mbs.Assemble()
+        return SC, mbs, items
+
+    def go(path, **kw):
+        SC, mbs, items = make()
+        s = RunUpSettings(stepSize=1e-4, outputPeriod=5e-4, checkpointPeriod=0.01,
+                          resultPath=path, progress=False)
+        RunUp(mbs, items, s, stations={"disk": 1}).run(**kw)
+        return read_results(path)
+    ref = go(tmp_path / "ref")
+    go(tmp_path / "cut", stopAfter=0.01)
+    res = go(tmp_path / "cut", resume=True)
+    assert res.complete and res.n_rows == ref.n_rows
+    scale = np.max(np.abs(ref["disk.uy"]))
+    assert scale > 0.0
+    assert np.max(np.abs(res.data - ref.data)) <= 1e-12 * np.max(np.abs(ref.data))
