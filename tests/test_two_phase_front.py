@@ -90,3 +90,34 @@ def test_warm_two_phase_iterations_at_run_up_steps():
     _, ref = _orbit(_film(), 0.126, 60, 1e-11)
     scale = np.abs(ref).max()
     assert np.abs(forces - ref).max() < 1e-5 * scale
+
+
+def test_restart_from_the_accepted_field_near_contact():
+    """A trial state of the fine-grid V2 turbocharger run-up in whip (inner film of the
+    turbine-side ring, eps 0.95 and tilted, h_min 0.46 um; state saved at the failure,
+    tests/data/v2_whip_inner_film.npz): from the linearly extrapolated start the two-phase
+    iteration stalls whatever the relaxation (the run-up stopped there: 468 iterations,
+    update 0.29), from the accepted field it converges in 9. The retries must take that
+    start; the result is the one the accepted field's start gives."""
+    import os
+    from models import turbocharger as tc
+    from exudyn_hydro.elements._coupling import set_supply_pressure
+    d = dict(np.load(os.path.join(os.path.dirname(__file__), "data",
+                                  "v2_whip_inner_film.npz")))
+    kin, dt, tol = d.pop("kin"), float(d.pop("dt")), float(d.pop("tolerance"))
+    state = {k: (v.item() if v.ndim == 0 else v) for k, v in d.items()}
+
+    def film(extrapolate):
+        f = tc.ring_films("two-phase", coarse=False)[0]
+        set_supply_pressure(f, tc.SUPPLY_PRESSURE)
+        f.set_state(state)
+        f.tolerance = tol
+        f.extrapolate = extrapolate
+        f.on_fail = "flag"
+        return f
+    f = film(True)
+    out = f.solve_kin(kin, dt)
+    ref = film(0).solve_kin(kin, dt)
+    assert ref[13] == 1.0 and ref[10] < 20
+    assert out[13] == 1.0, (out[10], out[11])
+    assert np.abs(out[:2] - ref[:2]).max() < 1e-5 * np.abs(ref[:2]).max()

@@ -197,7 +197,8 @@ def third_difference(p_acc, p_prev, fixed):
 
 
 @jit
-def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor):
+def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor,
+                extrapolated=True):
     """Trial field from the accepted ones, extrapolated in time:
     p = p_acc + ext[0] (p_acc - p_prev[0]) + ext[2] (p_prev[0] - p_prev[1])
         + ext[4] (p_prev[1] - p_prev[2])
@@ -206,11 +207,12 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
     negative extrapolated pressure is replaced by half the accepted one). p_floor > -inf
     (the complementarity models' cavitation pressure): only cells pressurised in every
     accepted field the extrapolation uses are extrapolated, and not below p_floor, so the
-    trial's cavitated set is the accepted one."""
+    trial's cavitated set is the accepted one. extrapolated False: the accepted field
+    itself (the weights taken as 0)."""
     n1, n2 = p.shape
-    c1 = ext[0]
-    c2 = ext[2]
-    c3 = ext[4]
+    c1 = ext[0] if extrapolated else 0.0
+    c2 = ext[2] if extrapolated else 0.0
+    c3 = ext[4] if extrapolated else 0.0
     p1 = p_prev[0]
     p2 = p_prev[1]
     p3 = p_prev[2]
@@ -240,14 +242,15 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     """Warm start, solve and balance one film in place.
 
     The trial field starts from the accepted one, extrapolated in time from the last
-    three accepted fields (_warm_start; ext[0] = ext[2] = 0: no extrapolation). It depends
+    accepted fields (_warm_start; ext[0] = ext[2] = ext[4] = 0: no extrapolation). It depends
     on the accepted history and dt only, so every trial of one time step still starts
     from the same field; ext[3] != 0: from p, F as they are (a Jacobian's difference
     solves, FilmHistory.hold_start). A
     two-phase solve that diverges (the update grows 1000-fold over its best) or stalls
     (no halving of the best update in TWO_PHASE_NO_PROGRESS iterations, or more than
-    TWO_PHASE_STALL in all) restarts from that same field with half the relaxation,
-    up to TWO_PHASE_RETRIES times; a diverging full-film solve restarts once with the plain
+    TWO_PHASE_STALL in all) restarts from the accepted field without extrapolation, then
+    with the relaxation halved, up to TWO_PHASE_RETRIES times in all; a diverging
+    full-film solve restarts once (from the extrapolated field) with the plain
     (not over-) corrected multigrid: the result stays a function of the state alone.
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
@@ -288,9 +291,16 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         omega = prm[9]
         total = 0.0
         for attempt in range(TWO_PHASE_RETRIES + 1):
-            if attempt > 0:       # restart from the same warm start, relaxation halved
-                omega *= 0.5
-                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, True, p_floor)
+            if attempt > 0:
+                # restart from the accepted field itself: near contact the extrapolation
+                # can put the start where the iteration diverges whatever the relaxation
+                # (turbocharger V2 fine grid, inner film at eps 0.95 in whip: 468
+                # iterations from the extrapolated start, 9 from the accepted field);
+                # then with the relaxation halved
+                if attempt > 1:
+                    omega *= 0.5
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, True, p_floor,
+                            False)
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
