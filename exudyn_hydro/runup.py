@@ -318,6 +318,16 @@ def _column_key(key):
     return _RENAME.get(key, key)
 
 
+def _restart_vectors(text):
+    """(ODE2 coordinates, ODE2 velocities) of an Exudyn restart file (None if absent)."""
+    out = {}
+    for line in text.splitlines():
+        for key in ("ODE2=", "ODE2_t="):
+            if line.startswith(key):
+                out[key] = np.array([float(x) for x in line[len(key):].split(",") if x])
+    return out.get("ODE2="), out.get("ODE2_t=")
+
+
 def _restart_time(text):
     for line in text.splitlines():
         if line.startswith("time="):
@@ -588,6 +598,29 @@ class RunUp:
         sys.stderr.flush()
 
     # ---------------------------------------------------------------- static equilibrium
+    def _initial_from_restart(self):
+        """Set the nodes' initial coordinates and velocities to the restart file's state.
+
+        Exudyn evaluates the force function once at the initial coordinates before it
+        continues from the restart file: left at the static equilibrium (or, resumed, at
+        the model's build state, a journal outside its clearance in the turbocharger),
+        that is a film solve at a state the run is not in, which can fail (the fine-grid
+        V2 run-up stopped so at t = 0.95 s)."""
+        if not self.restart_path.exists():
+            return
+        q, v = _restart_vectors(self.restart_path.read_text())
+        if q is None or v is None:
+            return
+        qs, vs = [], []
+        for n in self._all_nodes():
+            i0 = self.mbs.GetNodeODE2Index(n)
+            k = len(self.mbs.GetNode(n)["referenceCoordinates"])
+            if i0 + k > q.size:
+                return
+            qs.append(q[i0:i0 + k])
+            vs.append(v[i0:i0 + k])
+        self._set_nodes(qs, vs)
+
     def _all_nodes(self):
         """Every node of the rotor object: the stations, then the added bodies (rings,
         housings) in object dof order."""
@@ -1142,6 +1175,8 @@ class RunUp:
         sim.solution.restart.writePeriod = float(t_b - t_a) * (1.0 - 1e-9)
         sim.solution.restart.continueIfAvailable = bool(continue_restart)
         sim.parallel.numberOfThreads = s.numberOfThreads
+        if continue_restart:
+            self._initial_from_restart()
         try:
             with held_differences(self.mbs):
                 ok = self.mbs.SolveDynamic(sim, solverType=s.solverType)

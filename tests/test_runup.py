@@ -198,16 +198,39 @@ def test_resume_with_two_phase_films(tmp_path):
         mbs.Assemble()
         return SC, mbs, items
 
-    def go(path, **kw):
+    def go(path, _calls=None, _accepted=None, **kw):
         SC, mbs, items = make()
+        model = items["model"]
+        if _calls is not None:
+            rhs = model.rhs
+
+            def recorded(t, q, q_t):
+                _calls.append((t, np.array(q)))
+                return rhs(t, q, q_t)
+            model.rhs = recorded
+
+            def post(mbs_, t):
+                _accepted[t] = np.array(model.coordinates()[0])
+                return True
+            from exudyn_hydro.elements import AddStepFunction
+            AddStepFunction(mbs, postStep=post)
         s = RunUpSettings(stepSize=1e-4, outputPeriod=5e-4, checkpointPeriod=0.01,
                           resultPath=path, progress=False)
         RunUp(mbs, items, s, stations={"disk": 1}).run(**kw)
         return read_results(path)
     ref = go(tmp_path / "ref")
     go(tmp_path / "cut", stopAfter=0.01)
-    res = go(tmp_path / "cut", resume=True)
+    calls, accepted = [], {}
+    res = go(tmp_path / "cut", resume=True, _calls=calls, _accepted=accepted)
     assert res.complete and res.n_rows == ref.n_rows
     scale = np.max(np.abs(ref["disk.uy"]))
     assert scale > 0.0
     assert np.max(np.abs(res.data - ref.data)) <= 1e-12 * np.max(np.abs(ref.data))
+    # Exudyn evaluates the forces once at the initial coordinates before it continues
+    # from a restart file: those are the restart state, not the model's build state
+    # (the shaft centred here, 0.3 c from the running position)
+    for tc in (0.01, 0.02):
+        q_acc = accepted[min(accepted, key=lambda t: abs(t - tc))]
+        at = [q for t, q in calls if abs(t - tc) < 1e-9]
+        assert at, tc
+        assert max(np.abs(q - q_acc).max() for q in at) < 0.05 * np.abs(q_acc).max()
