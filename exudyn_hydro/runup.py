@@ -318,21 +318,24 @@ def _column_key(key):
     return _RENAME.get(key, key)
 
 
+def _restart_fields(text):
+    """The ``key=value`` lines of an Exudyn restart file as a dict of strings."""
+    return dict(line.split("=", 1) for line in text.splitlines()
+                if "=" in line and not line.startswith("#"))
+
+
 def _restart_vectors(text):
     """(ODE2 coordinates, ODE2 velocities) of an Exudyn restart file (None if absent)."""
-    out = {}
-    for line in text.splitlines():
-        for key in ("ODE2=", "ODE2_t="):
-            if line.startswith(key):
-                out[key] = np.array([float(x) for x in line[len(key):].split(",") if x])
-    return out.get("ODE2="), out.get("ODE2_t=")
+    f = _restart_fields(text)
+    return tuple(None if f.get(k) is None else
+                 np.array([float(x) for x in f[k].split(",") if x]) for k in ("ODE2", "ODE2_t"))
 
 
 def _restart_time(text):
-    for line in text.splitlines():
-        if line.startswith("time="):
-            return float(line[5:])
-    raise ValueError("Exudyn restart file without a 'time=' line")
+    f = _restart_fields(text)
+    if "time" not in f:
+        raise ValueError("Exudyn restart file without a 'time=' line")
+    return float(f["time"])
 
 
 # ------------------------------------------------------------------------------ driver

@@ -460,6 +460,25 @@ def _held_face(g, cin, i, j, fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt
 
 
 @jit
+def _face_sides(g, c, tk, tl, il, jl, i, j, fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot,
+                inv_dt, follow):
+    """(gk, gl): conductance g of the face between cell (i, j) (takes the correction: tk)
+    and its lower neighbour (il, jl) (tl), seen from each side; where only one side takes
+    the correction, its side sees the held face of the other cell (_held_face), c the
+    face's Couette coefficient (the upwind part from the held cell)."""
+    gk = g
+    gl = g
+    if tk != tl:
+        if tk:
+            gk = _held_face(g, c if c > 0.0 else 0.0, il, jl, fixed, F, dF, g1, c1, g2, c2,
+                            a_st, h, hdot, inv_dt, follow)
+        else:
+            gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F, dF, g1, c1, g2, c2,
+                            a_st, h, hdot, inv_dt, follow)
+    return gk, gl
+
+
+@jit
 def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
                  nl, m1, m2, off, first, ratio, A, wl):
     """build_coarse_follow with the two-phase degassed cells following (two_phase) or
@@ -517,16 +536,8 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
             # face i-1/2 to the cell (im, j)
             tl = _takes_correction(fixed, F, im, j, two_phase)
             g = g1[i, j]
-            gk = g
-            gl = g
-            if tk != tl:
-                c = c1[i, j]
-                if tk:
-                    gk = _held_face(g, c if c > 0.0 else 0.0, im, j, fixed, F,
-                                    dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow)
-                else:
-                    gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F,
-                                    dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow)
+            gk, gl = _face_sides(g, c1[i, j], tk, tl, im, j, i, j, fixed, F, dF, g1, c1, g2,
+                                 c2, a_st, h, hdot, inv_dt, follow)
             _coarse_face(D, W, E, K, am + (j >> s2), g, tk, tl, gk, gl)
             # face j-1/2: the edge for j = 0, else to the cell (i, j - 1)
             if j == 0:
@@ -535,18 +546,8 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
             else:
                 tl = _takes_correction(fixed, F, i, j - 1, two_phase)
                 g = g2[i, j]
-                gk = g
-                gl = g
-                if tk != tl:
-                    c = c2[i, j]
-                    if tk:
-                        gk = _held_face(g, c if c > 0.0 else 0.0, i, j - 1,
-                                        fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt,
-                                        follow)
-                    else:
-                        gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed,
-                                        F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt,
-                                        follow)
+                gk, gl = _face_sides(g, c2[i, j], tk, tl, i, j - 1, i, j, fixed, F, dF, g1,
+                                     c1, g2, c2, a_st, h, hdot, inv_dt, follow)
                 _coarse_face(D, S, N, K, a1 + ((j - 1) >> s2), g, tk, tl, gk, gl)
         if _takes_correction(fixed, F, i, n2 - 1, two_phase):
             D[a1 + ((n2 - 1) >> s2)] += g2[i, n2]
