@@ -16,6 +16,7 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
     python scripts/bench_bearings.py [--steps 200] [--warmup 200] [--grid 64 16]
                                      [--case all] [--fd central] [--json out.json]
                                      [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
+                                     [--reference]
 
 Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
 the timed steps only (after the warm-up, which also covers the violent release: the first
@@ -115,7 +116,10 @@ def build_sfr(grid, omega=3000.0, film_tol=None):
     return SC, mbs, it, bs
 
 
-def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, threads=None):
+def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, threads=None,
+             held=True, record=None):
+    """Time ``steps`` steps after ``warmup``; ``record``: a list that receives the ODE2
+    coordinates after every step (m, rad); ``held``: SolveRotor's heldDifferences."""
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
     from exudyn_hydro.runup import default_absolute_tolerance, RunUpSettings
     SC, mbs, it, bs = build(grid, film_tol=film_tol)
@@ -126,6 +130,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
 
     def counters():
         return {"evals": sum(b.film_evaluations for b in bs),
+                "iters": sum(b.film_iterations for b in bs),
                 "film_time": sum(b.film_time for b in bs),
                 "film_cpu": sum(b.film_cpu for b in bs),
                 "force": model.force_calls, "jac": model.jacobian_calls,
@@ -133,6 +138,8 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
 
     def post(mbs_, t):
         stamps.append(time.perf_counter())
+        if record is not None:
+            record.append(np.array(mbs_.systemData.GetODE2Coordinates()))
         if len(stamps) == warmup + 1:       # end of the warm-up step: start counting
             snap.update(counters())
         return True
@@ -143,7 +150,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
     newton.setdefault("absoluteTolerance", default_absolute_tolerance(mbs, model))
     newton.setdefault("spectralRadius", RunUpSettings().spectralRadius)
     s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **newton)
-    ok = SolveRotor(mbs, s)
+    ok = SolveRotor(mbs, s, heldDifferences=held)
     end = counters()
     st = np.diff(np.array(stamps))[warmup:]
     n = len(st)
@@ -154,6 +161,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
             "mean_us_per_step": wall / n * 1e6,
             "film_evaluations_per_step": evals / n,
             "film_evaluations_per_step_per_film": evals / n / n_films,
+            "film_iterations_per_evaluation": (end["iters"] - snap["iters"]) / max(evals, 1),
             "film_share": (end["film_cpu"] - snap["film_cpu"]) / (end["cpu"] - snap["cpu"]),
             "cpu_us_per_step": (end["cpu"] - snap["cpu"]) / n * 1e6,
             "threads": model.hooks.threads,
@@ -183,6 +191,11 @@ def main():
     ap.add_argument("--threads", type=int, choices=(1, 2), default=None,
                     help="threads that solve the films (default: RotorModel.hooks, 2 on "
                          "2+ cores)")
+    ap.add_argument("--reference", action="store_true",
+                    help="also run each case with every film solve at 1e-10 from the "
+                         "accepted history and Newton to 1e-9 N, and print the largest "
+                         "difference of the coordinates over all steps (the accuracy of "
+                         "the speed settings)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     from exudyn_hydro.elements._coupling import Coupling
@@ -196,11 +209,25 @@ def main():
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
             continue
-        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol, a.threads)
+        q_run = [] if a.reference else None
+        r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol, a.threads,
+                     record=q_run)
         res[name] = r
+        if a.reference:
+            q_ref = []
+            run_case(b, tuple(a.grid), a.steps, h, a.warmup,
+                     dict(newton, absoluteTolerance=1e-9, newtonTolerance=1e-12), 1e-10,
+                     a.threads, held=False, record=q_ref)
+            d = np.abs(np.array(q_run) - np.array(q_ref))
+            r["reference_max_difference"] = float(d.max())
+            r["reference_max_coordinate"] = float(np.abs(np.array(q_ref)).max())
+            print(f"{name:9s} largest coordinate difference to the reference over "
+                  f"{len(q_ref)} steps: {d.max():.3e} (m or rad; largest coordinate "
+                  f"{r['reference_max_coordinate']:.3e})")
         print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
               f"{r['film_evaluations_per_step']:.2f} film evals/step "
-              f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films), "
+              f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films, "
+              f"{r['film_iterations_per_evaluation']:.2f} iterations each), "
               f"film share {100 * r['film_share']:.0f} % of CPU ({r['threads']} threads, "
               f"CPU {r['cpu_us_per_step']:.0f} us/step), "
               f"{r['force_calls_per_step']:.2f} force calls/step, "

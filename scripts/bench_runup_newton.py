@@ -61,7 +61,8 @@ def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
         q, _ = model.coordinates()
         rows.append((t, model.force_calls, model.jacobian_calls,
                      sum(b["bearing"].film_evaluations for b in m["bearings"].values()),
-                     q[0], q[1]))
+                     q[0], q[1],
+                     sum(b["bearing"].film_iterations for b in m["bearings"].values())))
         return True
     AddStepFunction(m["mbs"], postStep=post)
     wall = time.perf_counter()
@@ -78,6 +79,7 @@ def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
         n = sel.sum() - 1
         out[f"{a}-{b} s"] = {"force_calls": d[1] / n, "jacobians": d[2] / n,
                              "film_solves": d[3] / n,
+                             "film_iterations": d[6] / n,
                              "film_solves_per_ms": d[3] / (r[sel][-1, 0] - r[sel][0, 0]) * 1e-3}
     last = r[:, 0] > end - 0.05
     out["compressor_orbit_ptp_m"] = [float(np.ptp(r[last, 4])), float(np.ptp(r[last, 5]))]
@@ -102,7 +104,8 @@ def main():
     for k, v in res.items():
         if isinstance(v, dict):
             print(f"  {k}: {v['force_calls']:.2f} force calls, {v['jacobians']:.3f} "
-                  f"Jacobians, {v['film_solves']:.1f} film solves per step, "
+                  f"Jacobians, {v['film_solves']:.1f} film solves per step "
+                  f"({v['film_iterations']:.0f} iterations), "
                   f"{v['film_solves_per_ms']:.0f} per ms simulated")
     print(f"  compressor orbit (last 0.05 s): {res['compressor_orbit_ptp_m'][0]:.4e} x "
           f"{res['compressor_orbit_ptp_m'][1]:.4e} m peak to peak")

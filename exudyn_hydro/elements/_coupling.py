@@ -30,6 +30,7 @@ import time
 import numpy as np
 
 from .._checks import check_open_unit
+from .. import constants as C
 from ..films._base import FilmConvergenceError
 
 #: Relative position step of the film Jacobian (-, of the clearance).
@@ -117,16 +118,46 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
 
 
 _HELD_KEY = "heldDifferences"
+#: Inside ``held_differences``, Newton's residual evaluations after the first of a step
+#: start from the previous one's fields instead of the accepted history's extrapolation.
+#: Semi-floating-ring bench (scripts/bench_bearings.py), iterations per solve of the
+#: inner / outer films 6.69 / 5.49 -> 6.20 / 4.72; the successive Newton states of a
+#: step differ by ~1 % of the squeeze velocity, then ~0.05 %, so they still take 6 and 4.
+CHAIN_BASE_SOLVES = True
+#: Inside ``held_differences``, Newton's residual evaluations are solved to the film
+#: tolerance times RESIDUAL_FACTOR, the first of a step (at the integrator's predictor,
+#: a state Newton leaves) to it times PREDICTOR_FACTOR; the Jacobian's difference columns
+#: and their base point keep the film tolerance (a difference needs the accuracy).
+#: Inexact Newton: a residual needs the accuracy that Newton's absolute tolerance asks of
+#: it (1e-5 of the weight in the run-up driver), not more; run-up trajectories do not
+#: change between film tolerances 1e-9 and 1e-6 (ONLINE_FILM_TOLERANCE). The accuracy
+#: of the factors is measured by ``scripts/bench_bearings.py --reference``.
+RESIDUAL_FACTOR = 10.0
+PREDICTOR_FACTOR = 100.0
+#: ... but never looser than this (-), nor than the film's own tolerance.
+MAX_RESIDUAL_TOLERANCE = 1e-5
+#: Not for the complementarity models: while their cavitated set still changes, the
+#: update-based stopping test is no bound on the error (a semi-floating ring with
+#: Swift-Stieber films started in contact then failed in Newton, tests/
+#: test_bearing_elements.py::test_semi_floating_ring_newton_law_for_the_bushing).
+_COMPLEMENTARITY = (C.Cavitation.REYNOLDS, C.Cavitation.JFO)
 
 
 @contextlib.contextmanager
 def held_differences(mbs):
-    """Within the block, the film Jacobians of ``mbs``'s bearings take their
-    finite-difference columns from solves started at the base solve's fields
-    (``FilmHistory.hold_start``): about half the iterations, derivatives good to 1e-4 ..
-    2e-2 instead of ~1e-7. For Newton inside time integration (``SolveRotor`` and the
-    run-up driver use it); a linearisation outside it (``mbs.ComputeLinearizedSystem``)
-    gets the accurate differences."""
+    """Within the block, the films of ``mbs``'s rotor bearings start every solve of a
+    time step after its first from the fields of the step's latest base solve
+    (``FilmHistory.hold_start``): the finite-difference columns of the Jacobians (about
+    half the iterations, derivatives good to 1e-4 .. 2e-2 instead of ~1e-7) and, with
+    ``CHAIN_BASE_SOLVES``, Newton's further residual evaluations, whose states approach
+    each other as Newton converges. The loads are then a function of the state to within
+    the film tolerance, not bit for bit; the first solve of every step still starts
+    from the accepted history, so a resumed run repeats an uninterrupted one exactly.
+    Newton's residual evaluations are solved to a looser tolerance than the columns
+    (RESIDUAL_FACTOR, PREDICTOR_FACTOR).
+    For Newton inside time integration (``SolveRotor`` and the run-up driver use it); a
+    linearisation outside it (``mbs.ComputeLinearizedSystem``) gets the accurate
+    differences, and static solves start every solve from the history."""
     reg = registry(mbs)
     old = reg.get(_HELD_KEY, False)
     reg[_HELD_KEY] = True
@@ -152,6 +183,10 @@ class Coupling:
     """Base: history bookkeeping, counters and error context shared by all films."""
 
     kind = "film"
+    #: the element chains Newton's base solves (``CHAIN_BASE_SOLVES``): rotor couplings,
+    #: whose Jacobians are their own; not connectors, whose Jacobian Exudyn takes by
+    #: differences of the base calls, which a chained start would make noisy
+    chain = False
     #: 'central' or 'forward' finite differences for the Jacobian (see ``jacobian``).
     fd_scheme = FD_SCHEME
 
@@ -171,6 +206,14 @@ class Coupling:
         #: CPU time of the solving thread in film solves (s): with the films solved two at
         #: a time (``RotorModel.hooks``) the wall times overlap, the CPU times add up
         self.solve_cpu = 0.0
+        self.iterations = 0         #: film iterations so far, all films of the element
+        self._tol_factor = 1.0      # tolerance factor of the next solves (see force)
+        self._base_tol = 1.0        # the factor of the last base solve
+        self._calls_in_step = 0     # base solves since the last commit
+        self._t_base = math.nan     # time of the last base solve (s)
+        self._kin_acc = None        # kinematics of the last two commits, and the step
+        self._kin_acc_prev = None   # between them (s): the history's trajectory
+        self._dt_acc = 0.0
         self.error = None
 
     # -- subclass interface -------------------------------------------------------
@@ -195,7 +238,12 @@ class Coupling:
     def _timed_solve(self, t, dt):
         c0 = time.thread_time()
         t0 = time.perf_counter()
+        loose = self._tol_factor
+        films = [f for f in self.films() if f.model not in _COMPLEMENTARITY] if loose != 1.0 else ()
+        tols = [f._prm[11] for f in films]
         try:
+            for f, tol in zip(films, tols):
+                f._prm[11] = max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE))
             out = self._solve(dt)
         except FilmConvergenceError as e:
             msg = self._fail_message(t, e)
@@ -207,9 +255,14 @@ class Coupling:
             self.error = msg
             registry(self.mbs)["filmError"] = msg
             raise FloatingPointError(msg) from e
+        finally:
+            for f, tol in zip(films, tols):
+                f._prm[11] = tol
         self.solve_time += time.perf_counter() - t0
         self.solve_cpu += time.thread_time() - c0
         self.n_solves += 1
+        for f in self.films():
+            self.iterations += int(f.out[f._OUT_ITER])
         return out
 
     def _fail_message(self, t, e):
@@ -231,7 +284,8 @@ class Coupling:
         D = None
         films = self.films() if registry(self.mbs).get(_HELD_KEY, False) else ()
         for f in films:     # the columns start from the last (base) solve's fields
-            f.hold_start()
+            if not f.held:  # (chained: already held at the step's latest base solve)
+                f.hold_start()
         try:
             for col, (j, hj) in enumerate(zip(index, steps)):
                 kin[:] = k0
@@ -245,37 +299,123 @@ class Coupling:
                 else:
                     D[:, col] = (fp - f0) / hj
         finally:
-            for f in films:
-                f.release_start()
+            if not (self.chain and CHAIN_BASE_SOLVES):
+                for f in films:
+                    f.release_start()
         kin[:] = k0
         return D
+
+    def _held_base(self):
+        """After a base solve inside ``held_differences``: the step's following solves
+        start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them)."""
+        if self.chain and CHAIN_BASE_SOLVES and registry(self.mbs).get(_HELD_KEY, False):
+            for f in self.films():
+                f.hold_start()
+
+    def _base_solve(self, t):
+        """Newton's residual evaluation at self._kin: the raw output of the solve, with the
+        tolerance of RESIDUAL_FACTOR / PREDICTOR_FACTOR inside ``held_differences``."""
+        factor = 1.0
+        if t != self._t_base:
+            # a new step, or the integrator retrying one with a smaller step: not a
+            # continuation of the last base solve's Newton iterations
+            self._calls_in_step = 0
+            self._t_base = t
+            for f in self.films():
+                f.release_start()
+        if self.chain and registry(self.mbs).get(_HELD_KEY, False):
+            factor = PREDICTOR_FACTOR if self._calls_in_step == 0 else RESIDUAL_FACTOR
+            if self._calls_in_step > 0 and not self._chain_is_nearer(t):
+                for f in self.films():
+                    f.release_start()
+        self._tol_factor = factor
+        try:
+            out = self._loads(t, self.dt(t))
+        finally:
+            self._tol_factor = 1.0
+        self._base_tol = factor
+        self._calls_in_step += 1
+        self._kin_base[:] = self._kin
+        self._last_is_base = True
+        self.n_base += 1
+        self._held_base()
+        return out
+
+    def _chain_is_nearer(self, t):
+        """True if the kinematics self._kin lie nearer the last base solve's than the
+        accepted ones extrapolated linearly to t (the history's warm start), in the
+        film's own scales (``_kin_scale``): the nearer start is the better one. At the
+        integrator's predictor the extrapolation often is (Jeffcott bench: from the
+        history 6.6 iterations, from the predictor's solve 8.0); in a violent start
+        neither is near, and Newton's iterates jump about."""
+        ka = self._kin_acc
+        if ka is None:
+            return True
+        ke = ka
+        h = t - self._t_commit
+        if self._kin_acc_prev is not None and 0.0 < h <= 2.0 * self._dt_acc:
+            ke = ka + (h / self._dt_acc) * (ka - self._kin_acc_prev)
+        k = self._kin
+        sc = self._kin_scale(k)
+        return (np.max(np.abs(k - self._kin_base) / sc)
+                < np.max(np.abs(k - ke) / sc))
+
+    def _kin_scale(self, k):
+        """Scales of the kinematics entries (their units) for ``_chain_is_nearer``."""
+        return np.ones(k.size)
 
     def _base_loads(self, t, dt, k0, base):
         """Loads at k0 for forward differences (None for central): the last residual
         evaluation ``base`` if it was made at k0, else a fresh solve."""
         if self.fd_scheme == "central":
             return None
-        if self._last_is_base and np.array_equal(k0, self._kin_base):
+        if (self._last_is_base and self._base_tol == 1.0
+                and np.array_equal(k0, self._kin_base)):
             return base.copy()
-        return self._loads(t, dt).copy()
+        f0 = self._loads(t, dt).copy()
+        self._held_base()
+        return f0
 
     def post_step(self, mbs, t):
         """Commit at the accepted step: the last base evaluation is the accepted state (the
         Newton loop ends with a residual evaluation there); if finite-difference solves came
         after it, re-solve the base state first."""
-        if not self._last_is_base:
+        if not self._last_is_base or self._base_tol > RESIDUAL_FACTOR:
+            # a Jacobian came after it, or Newton stopped at its predictor-tolerance solve
             self._kin[:] = self._kin_base
-            self._timed_solve(t, self.dt(t))
+            self._tol_factor = min(self._base_tol, RESIDUAL_FACTOR)
+            try:
+                self._timed_solve(t, self.dt(t))
+            finally:
+                self._tol_factor = 1.0
         self._commit_films()
+        if self._t_commit > -math.inf:
+            self._dt_acc = t - self._t_commit
+        self._kin_acc_prev = self._kin_acc
+        self._kin_acc = self._kin_base.copy()
         self._t_commit = t
         self._last_is_base = True
+        self._calls_in_step = 0
         return True
 
     def get_state(self):
-        return {"t_commit": self._t_commit, "films": [f.get_state() for f in self.films()]}
+        """Commit time, the films' states and the committed kinematics that choose the
+        start of Newton's later solves (``_chain_is_nearer``): a resumed run repeats an
+        uninterrupted one bit for bit."""
+        return {"t_commit": self._t_commit, "films": [f.get_state() for f in self.films()],
+                "kin_acc": None if self._kin_acc is None else self._kin_acc.copy(),
+                "kin_acc_prev": (None if self._kin_acc_prev is None
+                                 else self._kin_acc_prev.copy()),
+                "dt_acc": self._dt_acc}
 
     def set_state(self, state):
         self._t_commit = state["t_commit"]
+        for key in ("kin_acc", "kin_acc_prev"):
+            v = state.get(key)
+            setattr(self, "_" + key, None if v is None else np.array(v, dtype=float))
+        self._dt_acc = float(state.get("dt_acc", 0.0))
+        self._t_base = math.nan
+        self._calls_in_step = 0
         for f, s in zip(self.films(), state["films"]):
             f.set_state(s)
 
@@ -298,6 +438,7 @@ class JournalFilmLoads:
         self.contact_delta = CONTACT_SMOOTHING * g.clearance
         self._kin = np.zeros(11)
         self._kin_base = np.zeros(11)
+        self._scale = np.ones(11)
         self._frel = np.zeros(6)
 
     def films(self):
@@ -338,6 +479,7 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     """
 
     kind = "journal film"
+    chain = True
 
     def __init__(self, model, film, name, dofs, A, journal_spin="rotor", bore_spin=None,
                  contact_stiffness=0.0):
@@ -380,13 +522,24 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     def _loads(self, t, dt):
         return self._film_loads(t, dt)
 
+    def _kin_scale(self, k):
+        """Gap offsets by the clearance, tilts by clearance / half length, rates by the
+        larger of the Couette surface speed (times c) and the squeeze rate, spins by
+        their sum."""
+        c, hl = self.clearance, self.half_length
+        w = max(abs(k[8]) + abs(k[9]), 1.0)
+        v = max(c * w, math.hypot(k[4], k[5]), hl * math.hypot(k[6], k[7]))
+        sc = self._scale
+        sc[0:4] = (c, c, c / hl, c / hl)
+        sc[4:8] = (v, v, v / hl, v / hl)
+        sc[8] = sc[9] = w
+        sc[10] = 2.0 * math.pi
+        return sc
+
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
-        fr = self._loads(t, self.dt(t))
-        self._kin_base[:] = self._kin
+        fr = self._base_solve(t)
         self._f_base[:] = fr
-        self._last_is_base = True
-        self.n_base += 1
         np.dot(self.B, fr, out=self._f)
         return self.dofs, self._f
 
@@ -464,6 +617,7 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     """
 
     kind = "double-acting thrust bearing"
+    chain = True
 
     def __init__(self, model, bearing, name, dofs):
         super().__init__(model, name, dofs)
@@ -486,13 +640,17 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         """Net axial force and tilting moments on the runner (N, N m)."""
         return self._timed_solve(t, dt)[0:3]
 
+    def _kin_scale(self, k):
+        """Axial offset by the total clearance s, tilts by s / r_out, rates by the larger
+        of s Omega and the squeeze rate, the speed by itself."""
+        s, r = self._scale
+        w = max(abs(k[6]), 1.0)
+        v = max(s * w, abs(k[3]), r * math.hypot(k[4], k[5]))
+        return np.array((s, s / r, s / r, v, v / r, v / r, w))
+
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
-        out = self._timed_solve(t, self.dt(t))
-        self._kin_base[:] = self._kin
-        self._last_is_base = True
-        self.n_base += 1
-        self._f[:] = out[0:3]
+        self._f[:] = self._base_solve(t)
         return self.dofs, self._f
 
     def jacobian(self, t, q, q_t):

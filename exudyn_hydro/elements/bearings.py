@@ -136,6 +136,12 @@ class _Element:
         return sum(c.solve_time for c in self.couplings)
 
     @property
+    def film_iterations(self):
+        """Film solver iterations so far, summed over the element's films (-): the
+        deterministic measure of film work (times are noisy on shared machines)."""
+        return sum(c.iterations for c in self.couplings)
+
+    @property
     def film_cpu(self):
         """CPU time spent in this element's film solves so far (s), all threads."""
         return sum(c.solve_cpu for c in self.couplings)

@@ -180,14 +180,21 @@ class FilmHistory:
         2e-2 of a difference (worst seen: a thrust film's squeeze damping, tests/
         test_bearing_elements.py). Newton does not notice (same iterations per step);
         a linearisation would, hence the elements use it only inside time integration
-        (elements._coupling.held_differences). Trial states of the integrator always start
-        from the accepted history, so the loads stay a function of the state.
+        (elements._coupling.held_differences), where Newton's later residual evaluations
+        of a step also start from the step's latest base solve when it is the nearer
+        start (``_coupling.CHAIN_BASE_SOLVES``). The first solve of a step, and every
+        solve after ``commit`` or ``release_start``, starts from the accepted history.
         """
         if not self._solved:
             raise RuntimeError("hold_start() before any solve")
         self._p_hold[:] = self._p
         self._F_hold[:] = self._F
         self._held = True
+
+    @property
+    def held(self):
+        """True while solves start from held fields (``hold_start``)."""
+        return self._held
 
     def release_start(self):
         """Back to solves that start from the accepted history (see ``hold_start``)."""
