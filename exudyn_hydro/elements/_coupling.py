@@ -119,10 +119,13 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
 
 _HELD_KEY = "heldDifferences"
 #: Inside ``held_differences``, Newton's residual evaluations after the first of a step
-#: start from the previous one's fields instead of the accepted history's extrapolation.
-#: Semi-floating-ring bench (scripts/bench_bearings.py), iterations per solve of the
-#: inner / outer films 6.69 / 5.49 -> 6.20 / 4.72; the successive Newton states of a
-#: step differ by ~1 % of the squeeze velocity, then ~0.05 %, so they still take 6 and 4.
+#: start from the previous one's fields instead of the accepted history's extrapolation
+#: when that state is the nearer (``Coupling._chain_is_nearer``). Iterations per film
+#: solve on scripts/bench_bearings.py's Jeffcott / semi-floating-ring cases: 6.96 / 6.38
+#: with neither this nor the factors below, 6.66 / 5.45 with this alone, 4.79 / 5.03 with
+#: the factors alone, 4.50 / 4.05 with both; force calls per step 2.82 / 3.84 throughout.
+#: (Successive Newton states of a step differ by ~1 % of the squeeze velocity, then
+#: ~0.05 %: at the film tolerance a chained solve still takes 4-6 iterations.)
 CHAIN_BASE_SOLVES = True
 #: Inside ``held_differences``, Newton's residual evaluations are solved to the film
 #: tolerance times RESIDUAL_FACTOR, the first of a step (at the integrator's predictor,
@@ -391,8 +394,15 @@ class Coupling:
         self._commit_films()
         if self._t_commit > -math.inf:
             self._dt_acc = t - self._t_commit
-        self._kin_acc_prev = self._kin_acc
-        self._kin_acc = self._kin_base.copy()
+        if self._kin_acc is None:
+            self._kin_acc = self._kin_base.copy()
+        else:
+            # the older array takes the new commit: no allocation per step
+            older = self._kin_acc_prev if self._kin_acc_prev is not None else \
+                np.empty_like(self._kin_acc)
+            self._kin_acc_prev = self._kin_acc
+            older[:] = self._kin_base
+            self._kin_acc = older
         self._t_commit = t
         self._last_is_base = True
         self._calls_in_step = 0
