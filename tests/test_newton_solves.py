@@ -221,3 +221,24 @@ def test_short_run_matches_solves_at_the_film_tolerance(monkeypatch):
     qs, ms = run(False)
     assert np.max(np.abs(qf - qs)) < 1e-4 * C_J
     assert np.max(np.abs(qs)) > 0.1 * C_J          # the rotor did move
+
+
+@pytest.mark.parametrize("model,loose", [("two-phase", True), ("jfo", False),
+                                         ("reynolds", False)])
+def test_complementarity_films_keep_the_film_tolerance(model, loose):
+    """Swift-Stieber and JFO residual solves stop at the film tolerance (their update test
+    is no error bound while the cavitated set changes); two-phase predictor solves stop
+    at the looser one (update between the two)."""
+    SC, mbs, c = _bearing(model)
+    t0 = _settle(mbs, c)
+    t, calls = _newton_calls(t0)
+    tol = c.film.tolerance
+    q, v = calls[0]
+    with CPL.held_differences(mbs):
+        c.force(t, q, v)
+    update = c.film.out[c.film._OUT_UPDATE]
+    assert c.film.tolerance == tol                 # restored after the solve
+    if loose:
+        assert tol < update < CPL.PREDICTOR_FACTOR * tol, update
+    else:
+        assert update < tol, update
