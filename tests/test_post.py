@@ -254,6 +254,39 @@ def test_synchronous_resonance_of_jeffcott_curve():
     assert om_pk / (TWO_PI * fn) == pytest.approx(r_peak, rel=0.005)
 
 
+def test_resonance_is_not_read_off_a_half_frequency_whirl():
+    """Jeffcott 1X curve with its resonance at r = 1.0 of fn; from r = 1.4 on, an oil whirl
+    at half the rotor frequency whose orbit is not a circle: its second harmonic, on 1X,
+    grows to 20 times the resonance peak. The order track reads that harmonic as 1X; the
+    resonance must still be the Jeffcott peak, and with the whirl starting before the
+    resonance (r = 0.8), there is none to report (NaN), not the harmonic's maximum."""
+    fs, duration, fn, zeta, e = 5000.0, 20.0, 100.0, 0.05, 1e-5
+    t = np.arange(int(fs * duration)) / fs
+    omega = TWO_PI * fn * (0.3 + 1.7 * t / duration)
+    r = omega / (TWO_PI * fn)
+    amp = e * r ** 2 / np.sqrt((1 - r ** 2) ** 2 + (2 * zeta * r) ** 2)
+    phi = sp.rotor_angle(t, omega)
+    z1 = amp * np.exp(1j * (phi - np.arctan2(2 * zeta * r, 1 - r ** 2)))
+    peak = e / (2 * zeta)
+    r_peak = 1 / math.sqrt(1 - 2 * zeta ** 2)
+
+    def with_whirl(r_on):
+        on = r >= r_on
+        grow = np.clip((r - r_on) / 0.2, 0.0, 1.0)          # to full size in 0.2 fn
+        whirl = 40 * peak * grow * np.exp(0.5j * phi)        # the whirl at 0.5X
+        harmonic = 20 * peak * grow * np.exp(1j * phi + 0.4j)  # its 2nd harmonic, on 1X
+        return z1 + on * (whirl + harmonic)
+    kw = dict(window_time=0.2, rel_threshold=0.3, min_windows=3)
+    z = with_whirl(1.4)
+    o = sp.detect_subsynchronous_onset(t, omega, z.real, z.imag, **kw)
+    assert o.detected and o.onset_omega / (TWO_PI * fn) == pytest.approx(1.4, abs=0.05)
+    assert np.max(o.sync_amplitude) > 10 * peak            # the track does see the harmonic
+    assert o.resonance_omega / (TWO_PI * fn) == pytest.approx(r_peak, rel=0.005)
+    z = with_whirl(0.8)
+    o = sp.detect_subsynchronous_onset(t, omega, z.real, z.imag, **kw)
+    assert o.detected and math.isnan(o.resonance_omega)
+
+
 def test_envelopes_half_range():
     """Half the difference of the envelopes of offset + A(t) cos is A(t) (within 2 %), the
     centre is the offset."""

@@ -356,7 +356,8 @@ def plot_runup(path_to_results, out_dir, station=None, bearings=None, *, window_
         "results": str(Path(path_to_results)), "station": station, "status": res.status,
         "model": meta.get("model"), "bearing_model": level, "omega_max": om_max,
         "window_time": on.window_time, "hop_time": on.hop_time,
-        # None: the 1X amplitude peaks at an end of the run (resonance outside it)
+        # None: the 1X amplitude peaks at an end of the run, or of its part before the
+        # whirl onset (resonance outside it, or hidden by the whirl)
         "synchronous_resonance": None if math.isnan(on.resonance_fraction)
         else on.resonance_fraction,
         "synchronous_resonance_omega": None if math.isnan(on.resonance_omega)

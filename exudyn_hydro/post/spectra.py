@@ -430,7 +430,8 @@ class SubsynchronousOnset:
     run of the forward sub-synchronous peak), ``response_ratio`` (response_frequency / f_max,
     the paper's Table 3 "response frequency"), ``response_order`` (response_frequency /
     rotor frequency at onset), ``resonance_omega`` / ``resonance_fraction`` /
-    ``resonance_amplitude`` (peak of the forward 1X amplitude over the whole run).
+    ``resonance_amplitude`` (peak of the forward 1X amplitude before the onset, over the
+    whole run if there is none; NaN if it lies at an end of that range).
     Per window: ``time``, ``omega``, ``sync_amplitude`` (forward 1X), ``sub_amplitude``,
     ``sub_frequency`` (Hz) and ``flagged``.
     """
@@ -513,7 +514,6 @@ def detect_subsynchronous_onset(t, omega, x, y, *, band=(0.1, 0.7), rel_threshol
         flag &= sub_a >= abs_threshold
     flag &= np.isfinite(sub_f)
 
-    res_om, res_a = synchronous_resonance(track.omega, track.amplitude)
     onset = None
     run = 0
     for j in range(n_w):
@@ -521,6 +521,12 @@ def detect_subsynchronous_onset(t, omega, x, y, *, band=(0.1, 0.7), rel_threshol
         if run == int(min_windows):
             onset = j - run + 1
             break
+    # the resonance only from the windows before the onset: in a whirl at half the rotor
+    # frequency the whirl orbit's second harmonic falls on 1X and the order track reads
+    # it as synchronous response (the fine-grid turbocharger run-ups: "resonances" at
+    # 0.40 and 0.96 of the end speed where the whirl amplitude, 30x the 1X, peaks)
+    n_clean = n_w if onset is None else onset
+    res_om, res_a = synchronous_resonance(track.omega[:n_clean], track.amplitude[:n_clean])
     nan = math.nan
     if onset is None:
         vals = dict(detected=False, onset_omega=nan, onset_time=nan, onset_fraction=nan,
