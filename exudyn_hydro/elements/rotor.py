@@ -311,6 +311,46 @@ class RotorModel:
         b = DOFS_PER_NODE * station
         return np.arange(b, b + DOFS_PER_NODE)
 
+    def linearized(self, t, q, q_t):
+        """(M, C, K) of the rotor object linearised about the state (t, q, q_t): small
+        motions obey M x'' + C x' + K x = 0.
+
+        In the dofs' units (kg, kg m^2; N s/m, N m s/rad; N/m, N m/rad). C holds the
+        damping matrix and Omega(t) G, K the stiffness matrix and Omega'(t) G; the films
+        and every other registered force enter through their Jacobians (the bearing
+        elements' finite differences), solved as steady films: quasi-static stiffness and
+        damping coefficients, as a linear stability analysis of the bearings uses them
+        (the mass-conserving films' history, which the time integration keeps, is left
+        out). ``q``, ``q_t``: all object dofs (``coordinates()``), m and rad.
+        """
+        q = np.asarray(q, dtype=float)
+        q_t = np.asarray(q_t, dtype=float)
+        if q.shape != (self.n_dof,) or q_t.shape != (self.n_dof,):
+            raise ValueError(f"q and q_t must have the object's {self.n_dof} dofs, got "
+                             f"{q.shape} and {q_t.shape}")
+        old = getattr(self, "static_mode", False)
+        self.static_mode = True        # the films solve steady (Coupling.dt)
+        try:
+            Jq = np.array(self.jacobian_user_function(self.mbs, t, 0, q, q_t, 1.0, 0.0))
+            Jv = np.array(self.jacobian_user_function(self.mbs, t, 0, q, q_t, 0.0, 1.0))
+        finally:
+            self.static_mode = old
+        if self._const:
+            # the object's damping matrix holds Omega G; the user Jacobian does not
+            Jv = Jv + self.speed_profile.omega(t) * self.G
+        return self.M.copy(), self.D + Jv, self.K + Jq
+
+    def eigenvalues(self, t, q, q_t):
+        """Eigenvalues (1/s) of ``linearized(t, q, q_t)``, least stable first: a positive
+        real part is a growing mode (for a whirl: the growth rate, and |imag| its
+        frequency in rad/s)."""
+        M, C, K = self.linearized(t, q, q_t)
+        n = M.shape[0]
+        Minv = np.linalg.inv(M)
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+        lam = np.linalg.eigvals(A)
+        return lam[np.argsort(-lam.real)]
+
     def coordinates(self, configuration=exu.ConfigurationType.Current):
         """(q, q_t) of all object dofs (stations, then added bodies) from the mbs."""
         q = np.concatenate([self.mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates,
