@@ -20,6 +20,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import exudyn as exu
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
@@ -39,7 +40,7 @@ def whirl_eigenvalue(level, fraction, coarse=True):
                   bearings=m["bearings"])
     ru.solve_static()
     model = m["rotor"]["model"]
-    q, v = model.coordinates(configuration=RU.exu.ConfigurationType.Initial)
+    q, v = model.coordinates(configuration=exu.ConfigurationType.Initial)
     lam = model.eigenvalues(0.0, q, np.zeros_like(v))
     osc = lam[np.abs(lam.imag) > 1e-6 * om]     # whirl modes; drops the rigid-body zeros
     return osc[0]
