@@ -84,3 +84,19 @@ def test_laval_full_runup(tmp_path):
     res = read_results(r["result_path"])
     assert res.complete
     _check_finite_and_clearances(res, ("b1", "b2"))
+
+
+def test_turbocharger_linear_threshold_script():
+    """scripts/stability_turbocharger.py on the coarse V1 model: the whirl eigenvalue
+    crosses zero inside the bracket of a two-speed scan, the bisection lands between the
+    two speeds, and the whirl runs at about half the rotor frequency there (the classical
+    oil whirl of plain half-Sommerfeld films, 0.45-0.55)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+    import stability_turbocharger as st
+    rows, f, ratio = st.threshold("V1", [0.15, 0.2], True, 0.01)
+    assert rows[0][1].real < 0.0 < rows[1][1].real
+    assert 0.15 < f < 0.2
+    assert 0.45 < ratio < 0.55
+    # at the threshold the real part is small against the whirl frequency
+    lam = st.whirl_eigenvalue("V1", f)
+    assert abs(lam.real) < 0.05 * abs(lam.imag)
