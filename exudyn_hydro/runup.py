@@ -67,7 +67,8 @@ from pathlib import Path
 import numpy as np
 import exudyn as exu
 
-from .elements.rotor import RotorModel, AddStepFunction, RotorSimulationSettings
+from .elements.rotor import (RotorModel, AddStepFunction, RotorSimulationSettings,
+                             MAX_MODIFIED_NEWTON_ITERATIONS)
 from .elements._coupling import held_differences
 from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
@@ -169,6 +170,12 @@ class RunUpSettings:
         bench_bearings.py, 300 steps after a violent release) this cut film solves per
         step by 20-25 % against 1e-6 N and moved the trajectory by 1e-5 of the
         clearance, 15-100 times less than halving the time step does.
+    maxModifiedNewtonIterations : int
+        Modified-Newton iterations before Exudyn renews the Jacobian (and, beyond them,
+        at every further iteration of the step); ``RotorSimulationSettings``' default 3.
+        In a half-Sommerfeld whirl 8 saved 20 % of the film iterations (V1 coarse, 0.5-0.6
+        s: 152 against 189 per step); in a two-phase whirl it gained nothing (V2: 378
+        against 374), before it neither (README, Benchmarks).
     solverType : exudyn.DynamicSolverType
         Must be implicit (GeneralizedAlpha or TrapezoidalIndex2).
     numberOfThreads : int
@@ -203,6 +210,7 @@ class RunUpSettings:
     spectralRadius: float = 0.6
     newtonTolerance: float = 1e-6
     absoluteTolerance: float | None = None
+    maxModifiedNewtonIterations: int = MAX_MODIFIED_NEWTON_ITERATIONS
     solverType: object = exu.DynamicSolverType.GeneralizedAlpha
     numberOfThreads: int = 1
     progress: bool = True
@@ -469,6 +477,10 @@ class RunUp:
                                  f"({s.stepSize} s), got {v!r}")
         if s.absoluteTolerance is not None:
             check_positive("absoluteTolerance", s.absoluteTolerance, "(N), or None")
+        m = s.maxModifiedNewtonIterations
+        if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < 1:
+            raise ValueError(f"maxModifiedNewtonIterations must be an integer >= 1, got "
+                             f"{m!r}")
         if not (isinstance(s.staticGuess, (int, float)) and 0.0 <= s.staticGuess < 1.0):
             raise ValueError(f"staticGuess must lie in [0, 1) (of the clearance), got "
                              f"{s.staticGuess!r}")
@@ -1164,7 +1176,8 @@ class RunUp:
         n = max(1, int(round((t_b - t_a) / self._h)))
         sim = RotorSimulationSettings(t_b, self._h, spectralRadius=s.spectralRadius,
                                       newtonTolerance=s.newtonTolerance,
-                                      absoluteTolerance=self.absolute_tolerance())
+                                      absoluteTolerance=self.absolute_tolerance(),
+                                      maxModifiedNewtonIterations=s.maxModifiedNewtonIterations)
         ti = sim.timeIntegration
         ti.startTime = float(t_a)
         ti.endTime = float(t_b)

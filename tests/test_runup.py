@@ -154,6 +154,8 @@ class NanProfile:
     (dict(outputPeriod=1e-5), "outputPeriod"),
     (dict(endTime=math.inf), "endTime"),
     (dict(staticGuess=1.5), "staticGuess"),
+    (dict(maxModifiedNewtonIterations=0), "maxModifiedNewtonIterations"),
+    (dict(maxModifiedNewtonIterations=2.5), "maxModifiedNewtonIterations"),
 ])
 def test_bad_settings_rejected_before_the_run(tmp_path, bad, match):
     SC, mbs, items = build()
@@ -234,3 +236,23 @@ def test_resume_with_two_phase_films(tmp_path):
         at = [q for t, q in calls if abs(t - tc) < 1e-9]
         assert at, tc
         assert max(np.abs(q - q_acc).max() for q in at) < 0.05 * np.abs(q_acc).max()
+
+
+def test_max_modified_newton_iterations_reaches_the_solver(tmp_path, monkeypatch):
+    """RunUpSettings.maxModifiedNewtonIterations is what every segment's Exudyn settings
+    carry (the default: RotorSimulationSettings')."""
+    import exudyn_hydro.runup as RU
+    seen = []
+    orig = RU.RotorSimulationSettings
+
+    def spy(*a, **k):
+        s = orig(*a, **k)
+        seen.append(s.timeIntegration.newton.maxModifiedNewtonIterations)
+        return s
+    monkeypatch.setattr(RU, "RotorSimulationSettings", spy)
+    for value, want in ((None, RU.MAX_MODIFIED_NEWTON_ITERATIONS), (8, 8)):
+        seen.clear()
+        SC, mbs, items = build()
+        kw = {} if value is None else {"maxModifiedNewtonIterations": value}
+        RunUp(mbs, items, settings(tmp_path / f"m{value}", **kw), stations={"disk": 2}).run()
+        assert seen and all(v == want for v in seen), seen
