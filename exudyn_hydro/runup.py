@@ -175,7 +175,7 @@ class RunUpSettings:
         at every further iteration of the step); ``RotorSimulationSettings``' default 3.
         In a half-Sommerfeld whirl 8 saved 20 % of the film iterations (V1 coarse, 0.5-0.6
         s: 152 against 189 per step); in a two-phase whirl it gained nothing (V2: 378
-        against 374), before it neither (README, Benchmarks).
+        against 374); before the whirl the counts do not change (README, Benchmarks).
     solverType : exudyn.DynamicSolverType
         Must be implicit (GeneralizedAlpha or TrapezoidalIndex2).
     numberOfThreads : int
