@@ -24,3 +24,9 @@ def check_open_unit(name, v):
           and 0.0 < v < 1.0)
     if not ok:
         raise ValueError(f"{name} must be a number in (0, 1), got {v!r}")
+
+
+def check_integer(name, v, lo):
+    """Require an integer >= lo (not a bool)."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}, got {v!r}")

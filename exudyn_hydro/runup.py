@@ -73,7 +73,7 @@ from .elements._coupling import held_differences
 from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
 from .rotor.timoshenko import DOFS_PER_NODE
-from ._checks import check_positive
+from ._checks import check_positive, check_integer
 
 __all__ = ["RunUp", "RunUpSettings", "RunUpError", "collect_films",
            "default_absolute_tolerance"]
@@ -477,10 +477,7 @@ class RunUp:
                                  f"({s.stepSize} s), got {v!r}")
         if s.absoluteTolerance is not None:
             check_positive("absoluteTolerance", s.absoluteTolerance, "(N), or None")
-        m = s.maxModifiedNewtonIterations
-        if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or m < 1:
-            raise ValueError(f"maxModifiedNewtonIterations must be an integer >= 1, got "
-                             f"{m!r}")
+        check_integer("maxModifiedNewtonIterations", s.maxModifiedNewtonIterations, 1)
         if not (isinstance(s.staticGuess, (int, float)) and 0.0 <= s.staticGuess < 1.0):
             raise ValueError(f"staticGuess must lie in [0, 1) (of the clearance), got "
                              f"{s.staticGuess!r}")

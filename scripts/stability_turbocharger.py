@@ -34,8 +34,9 @@ def whirl_eigenvalue(level, fraction, coarse=True):
     """Least stable oscillatory eigenvalue (1/s) at ``fraction`` of the end speed."""
     om = fraction * tc.OMEGA_MAX
     m = tc.build(level, ConstantSpeed(om), coarse)
+    # the driver only for its static solve: nothing is written under resultPath
     s = RU.RunUpSettings(stepSize=1e-5, outputPeriod=1e-4, progress=False, staticGuess=0.5,
-                         resultPath=os.path.join(tempfile.mkdtemp(), "stability"))
+                         resultPath=os.path.join(tempfile.gettempdir(), "stability"))
     ru = RU.RunUp(m["mbs"], m["rotor"], s, stations={"compressor": m["stations"]["compressor"]},
                   bearings=m["bearings"])
     ru.solve_static()

@@ -242,7 +242,7 @@ class Coupling:
         c0 = time.thread_time()
         t0 = time.perf_counter()
         loose = self._tol_factor
-        films = [f for f in self.films() if f.model not in _COMPLEMENTARITY] if loose != 1.0 else ()
+        films = self._loose_films() if loose != 1.0 else ()
         tols = [f._prm[11] for f in films]
         try:
             for f, tol in zip(films, tols):
@@ -267,6 +267,15 @@ class Coupling:
         for f in self.films():
             self.iterations += int(f.out[f._OUT_ITER])
         return out
+
+    def _loose_films(self):
+        """The element's films that take the residual tolerances (not the complementarity
+        models): fixed once the element exists, so listed once."""
+        lf = self.__dict__.get("_loose")
+        if lf is None:
+            lf = self._loose = tuple(f for f in self.films()
+                                     if f.model not in _COMPLEMENTARITY)
+        return lf
 
     def _fail_message(self, t, e):
         return (f"exudyn_hydro: bearing '{self.name}' ({self.kind}) failed at t = {t:.9g} s "
@@ -607,6 +616,7 @@ class ThrustFilmLoads:
         self.bearing = bearing
         self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
         self._kin_base = np.zeros(7)
+        self._kin_sc = np.ones(7)      # scales of _kin_scale
 
     def films(self):
         return (self.bearing.compressor, self.bearing.turbine)
@@ -656,7 +666,11 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         s, r = self._scale
         w = max(abs(k[6]), 1.0)
         v = max(s * w, abs(k[3]), r * math.hypot(k[4], k[5]))
-        return np.array((s, s / r, s / r, v, v / r, v / r, w))
+        sc = self._kin_sc
+        sc[0:3] = (s, s / r, s / r)
+        sc[3:6] = (v, v / r, v / r)
+        sc[6] = w
+        return sc
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)

@@ -30,7 +30,8 @@ import exudyn as exu
 from exudyn.itemInterface import (NodeGenericODE2, ObjectGenericODE2, VObjectGenericODE2,
                                   MarkerNodeCoordinate)
 
-from ..rotor.timoshenko import Rotor, assemble, gravity_load, DOFS_PER_NODE
+from ..rotor.timoshenko import Rotor, assemble, gravity_load, whirl_eigenvalues, DOFS_PER_NODE
+from .._checks import check_integer
 from ..rotor.speed import check_speed_profile
 from ._threads import HookRunner
 from ._coupling import held_differences
@@ -345,10 +346,7 @@ class RotorModel:
         real part is a growing mode (for a whirl: the growth rate, and |imag| its
         frequency in rad/s)."""
         M, C, K = self.linearized(t, q, q_t)
-        n = M.shape[0]
-        Minv = np.linalg.inv(M)
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
-        lam = np.linalg.eigvals(A)
+        lam, _ = whirl_eigenvalues(M, K, self.G, 0.0, D=C)   # C already holds Omega G
         return lam[np.argsort(-lam.real)]
 
     def coordinates(self, configuration=exu.ConfigurationType.Current):
@@ -606,10 +604,7 @@ def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonToleran
                     ("absoluteTolerance", absoluteTolerance)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-    if isinstance(maxModifiedNewtonIterations, bool) or not isinstance(
-            maxModifiedNewtonIterations, (int, np.integer)) or maxModifiedNewtonIterations < 1:
-        raise ValueError(f"maxModifiedNewtonIterations must be an integer >= 1, got "
-                         f"{maxModifiedNewtonIterations!r}")
+    check_integer("maxModifiedNewtonIterations", maxModifiedNewtonIterations, 1)
     ti.newton.useModifiedNewton = True
     ti.newton.relativeTolerance = float(newtonTolerance)
     ti.newton.absoluteTolerance = float(absoluteTolerance)
