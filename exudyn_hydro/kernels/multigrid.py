@@ -399,25 +399,6 @@ def _takes_correction(fixed, F, i, j, two_phase):
     return True
 
 
-@jit
-def _coarse_face(D, W_or_S, E_or_N, K, L, g, tk, tl, gk, gl):
-    """Add the fine face of conductance g between cell k (aggregate K) and its lower
-    neighbour l (aggregate L) to the coarse stencils; tk, tl: the cells take corrections.
-    gk (gl): what the face adds to the diagonal of k (l) when only k (l) takes the
-    correction -- g if the other cell is held (supply), less if it is a degassed cell
-    that follows the correction (_held_face)."""
-    if tk and tl:
-        if K != L:
-            D[K] += g
-            D[L] += g
-            W_or_S[K] -= g
-            E_or_N[L] -= g
-    elif tk:
-        D[K] += gk
-    elif tl:
-        D[L] += gl
-
-
 #: What a cell without correction next to one with it does in the coarse operator
 #: (_held_face): held (Dirichlet) or follows as a two-phase degassed cell. (The JFO
 #: analogue, a cavitated cell whose film fraction follows, saved 2-4 % of the warm
@@ -460,25 +441,6 @@ def _held_face(g, cin, i, j, fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt
 
 
 @jit
-def _face_sides(g, c, tk, tl, il, jl, i, j, fixed, F, dF, g1, c1, g2, c2, a_st, h, hdot,
-                inv_dt, follow):
-    """(gk, gl): conductance g of the face between cell (i, j) (takes the correction: tk)
-    and its lower neighbour (il, jl) (tl), seen from each side; where only one side takes
-    the correction, its side sees the held face of the other cell (_held_face), c the
-    face's Couette coefficient (the upwind part from the held cell)."""
-    gk = g
-    gl = g
-    if tk != tl:
-        if tk:
-            gk = _held_face(g, c if c > 0.0 else 0.0, il, jl, fixed, F, dF, g1, c1, g2, c2,
-                            a_st, h, hdot, inv_dt, follow)
-        else:
-            gl = _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F, dF, g1, c1, g2, c2,
-                            a_st, h, hdot, inv_dt, follow)
-    return gk, gl
-
-
-@jit
 def build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, two_phase,
                  nl, m1, m2, off, first, ratio, A, wl):
     """build_coarse_follow with the two-phase degassed cells following (two_phase) or
@@ -504,11 +466,9 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
     if nl == 0:
         return
     n1, n2 = p.shape
-    q1 = first[0]
-    q2 = first[1]
     # ratios are 1 or 2: shifts instead of integer divisions (~30 cycles each)
-    s1 = q1 >> 1
-    s2 = q2 >> 1
+    s1 = first[0] >> 1
+    s2 = first[1] >> 1
     cm2 = m2[0]
     o = off[0]
     D = A[0]
@@ -524,32 +484,63 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
         S[k] = 0.0
         N[k] = 0.0
         ACT[k] = 0.0
+    # the correction-taking test is inlined and the previous cell's result carried along
+    # j: with helper calls per face (four per cell) this loop took 46 us on 64x16, 12 now
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
         a1 = o + (i >> s1) * cm2
         am = o + (im >> s1) * cm2
+        t_prev = False      # cell (i, j - 1) takes corrections
         for j in range(n2):
-            tk = _takes_correction(fixed, F, i, j, two_phase)
+            tk = fixed[i, j] < 0 and not (two_phase and F[i, j] < 1.0)
+            tl = fixed[im, j] < 0 and not (two_phase and F[im, j] < 1.0)
             K = a1 + (j >> s2)
+            # face i-1/2 to the cell (im, j): inside an aggregate it cancels, between two
+            # it couples them, to a cell without correction it adds its held part to the
+            # diagonal of the side with correction
+            g = g1[i, j]
             if tk:
                 ACT[K] = 1.0
-            # face i-1/2 to the cell (im, j)
-            tl = _takes_correction(fixed, F, im, j, two_phase)
-            g = g1[i, j]
-            gk, gl = _face_sides(g, c1[i, j], tk, tl, im, j, i, j, fixed, F, dF, g1, c1, g2,
-                                 c2, a_st, h, hdot, inv_dt, follow)
-            _coarse_face(D, W, E, K, am + (j >> s2), g, tk, tl, gk, gl)
-            # face j-1/2: the edge for j = 0, else to the cell (i, j - 1)
+                if tl:
+                    L = am + (j >> s2)
+                    if K != L:
+                        D[K] += g
+                        D[L] += g
+                        W[K] -= g
+                        E[L] -= g
+                else:
+                    c = c1[i, j]
+                    D[K] += _held_face(g, c if c > 0.0 else 0.0, im, j, fixed, F, dF, g1, c1,
+                                       g2, c2, a_st, h, hdot, inv_dt, follow)
+            elif tl:
+                c = c1[i, j]
+                D[am + (j >> s2)] += _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F,
+                                                dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt,
+                                                follow)
+            # face j-1/2: the open (or sealed, g2 = 0) edge for j = 0, else to (i, j - 1)
             if j == 0:
                 if tk:
                     D[K] += g2[i, 0]
             else:
-                tl = _takes_correction(fixed, F, i, j - 1, two_phase)
                 g = g2[i, j]
-                gk, gl = _face_sides(g, c2[i, j], tk, tl, i, j - 1, i, j, fixed, F, dF, g1,
-                                     c1, g2, c2, a_st, h, hdot, inv_dt, follow)
-                _coarse_face(D, S, N, K, a1 + ((j - 1) >> s2), g, tk, tl, gk, gl)
-        if _takes_correction(fixed, F, i, n2 - 1, two_phase):
+                L = a1 + ((j - 1) >> s2)
+                if tk:
+                    if t_prev:
+                        if K != L:
+                            D[K] += g
+                            D[L] += g
+                            S[K] -= g
+                            N[L] -= g
+                    else:
+                        c = c2[i, j]
+                        D[K] += _held_face(g, c if c > 0.0 else 0.0, i, j - 1, fixed, F, dF,
+                                           g1, c1, g2, c2, a_st, h, hdot, inv_dt, follow)
+                elif t_prev:
+                    c = c2[i, j]
+                    D[L] += _held_face(g, -c if c < 0.0 else 0.0, i, j, fixed, F, dF, g1, c1,
+                                       g2, c2, a_st, h, hdot, inv_dt, follow)
+            t_prev = tk
+        if t_prev:
             D[a1 + ((n2 - 1) >> s2)] += g2[i, n2]
     _finish_level(0, m1, m2, off, A)
     for lv in range(nl - 1):
