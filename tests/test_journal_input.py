@@ -71,6 +71,20 @@ def test_non_convergence_raises_with_residual():
     assert not r.converged and np.all(np.isfinite(r.force))
 
 
+@pytest.mark.parametrize("where", [(0, 0), (5, 3)])
+@pytest.mark.parametrize("bad", [math.inf, -math.inf, math.nan])
+def test_diverged_field_has_no_span(bad, where):
+    """The relative update of a solve is its update over pressure_span: a field holding
+    inf or NaN must give NaN (no convergence test accepts it), not inf (update / inf = 0
+    would pass as converged) nor a finite span that skips the NaN cell."""
+    from exudyn_hydro.kernels.reynolds import pressure_span
+    p = np.full((8, 4), 1e5)
+    p[2, 1] = 3e5
+    assert pressure_span(p, 1.0) == pytest.approx(2e5)
+    p[where] = bad
+    assert math.isnan(pressure_span(p, 1.0))
+
+
 def test_two_phase_restarts_a_stalled_solve_with_less_relaxation():
     """A two-phase relaxation that does not converge (1.9: the line-Newton steps overshoot
     at the saturation kink) is detected and the solve restarts from the same warm start

@@ -33,6 +33,8 @@ colour are independent, so they are eliminated in lockstep (the inner loops run 
 lines), which hides the latency of the tridiagonal recurrences. film_solve.solve_smooth alternates it with the multigrid correction of
 multigrid.py until the largest pressure update is below tol times the pressure span.
 """
+import math
+
 from .._jit import jit
 from .two_phase import fraction_and_slope, saturation_pressure
 
@@ -500,17 +502,23 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
 
 @jit
 def pressure_span(p, floor):
+    """max(p) - min(p) (Pa), at least ``floor`` and 1e-3 max |p|; NaN for a field that
+    holds inf or NaN, so that no relative update of a diverged solve counts as converged."""
     lo = p[0, 0]
     hi = p[0, 0]
+    total = 0.0     # NaN and inf propagate into the sum; the comparisons skip NaN
     n1, n2 = p.shape
     for i in range(n1):
         for j in range(n2):
             v = p[i, j]
+            total += v
             if v < lo:
                 lo = v
             if v > hi:
                 hi = v
     s = hi - lo
+    if not abs(total) < 1e300:
+        return math.nan
     # a nearly uniform field (e.g. a half-frequency whirl) has no span to measure updates
     # against; round-off of the absolute pressure (~1e-16 * p) then sets the floor
     a = 1e-3 * max(abs(hi), abs(lo))
