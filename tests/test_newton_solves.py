@@ -120,9 +120,16 @@ def test_residual_loads_within_their_tolerance(model):
 
 
 def test_chained_solves_take_fewer_iterations(monkeypatch):
+    """Newton's later residuals start from the step's previous solve when that is nearer.
+    With the linear time extrapolation of the history start (the two-phase default before
+    the filled-cell gate of _warm_start) the chain saves iterations on this bearing: the
+    history is then the worse start. (With the gated quadratic default both starts are
+    about as good here -- 8 against 9 iterations the other way round --, while on the
+    semi-floating-ring bench the chain still saves a fifth: 5.04 -> 4.06 per solve.)"""
     def iterations(chain):
         monkeypatch.setattr(CPL, "CHAIN_BASE_SOLVES", chain)
         SC, mbs, c = _bearing()
+        c.film.extrapolate = 1
         t0 = _settle(mbs, c)
         t, calls = _newton_calls(t0)
         its = []

@@ -108,7 +108,7 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros((3, n1, n2)), np.zeros(5))
+                    np.zeros(shape), np.zeros(shape), np.zeros((3, n1, n2)), np.zeros(6))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._p_hold = np.empty(shape)
@@ -135,14 +135,20 @@ class FilmHistory:
         #: steps of similar size): polynomial order 3 (four fields; used only while the
         #: fields' third difference is above CUBIC_GATE tolerances, else 2), 2, 1, or 0 /
         #: False (start every step from the last accepted field itself); True: 3 for the
-        #: full-film models, 2 for Swift-Stieber and JFO, 1 for two-phase. Iterations per
+        #: full-film models, 2 for Swift-Stieber, JFO and two-phase. Two-phase cells that
+        #: were not fully filled in every field the extrapolation uses take the linear
+        #: order (_warm_start): across the saturation kink of F(p) a higher order
+        #: overshoots. Iterations per
         #: solve at tol 1e-7 along a whirl orbit of a 64x16 film, orbit steps 1e-3 / 1e-2 /
         #: 3e-2 / 0.1 rad (scripts/bench_films.py --orbit-step), orders 1 / 2 / 3 (ungated):
         #: half-Sommerfeld 2.0 / 5.6 / 6.8 / 8.7, 1.3 / 3.0 / 4.6 / 7.8, 2.1 / 2.1 / 3.0 / 6.9;
         #: JFO 2.2 / 5.0 / 5.9 / 9.9, 2.3 / 4.5 / 5.6 / 9.2, 2.4 / 4.8 / 5.7 / 9.3;
         #: Swift-Stieber 1.7 / 5.0 / 5.8 / 7.2, 1.8 / 3.3 / 4.4 / 6.5, 1.9 / 3.4 / 4.0 / 6.0;
-        #: two-phase 2.3 / 5.2 / 6.3 / 8.3, 1.8 / 5.1 / 6.2 / 8.6, 2.4 / 5.3 / 6.6 / 8.7
-        #: (beyond order 1 it overshoots across the saturation kink of F(p)).
+        #: two-phase 2.3 / 5.2 / 6.3 / 8.3, 1.8 / 5.1 / 6.2 / 8.6, 2.4 / 5.3 / 6.6 / 8.7;
+        #: two-phase with the filled-cell gate (remeasured, order 1: 2.17 / 5.12 /
+        #: 6.45 / 8.12): order 2 1.55 / 4.67 / 5.97 / 7.78, order 3 1.77 / 4.92 / 6.17 /
+        #: 7.75; Jeffcott bench (scripts/bench_bearings.py) 4.50 -> 4.23 iterations per
+        #: solve with order 2.
         self.extrapolate = True
         self._solved = False
 
@@ -216,12 +222,17 @@ class FilmHistory:
         ext[0], ext[2], ext[4] = extrapolation_weights(
             int(order), self._n_commits, dt, self._dt_accepted, self._dt_before,
             self._dt_before2)
+        # two-phase: the linear weight for the cells not filled throughout (_warm_start)
+        ext[5] = 0.0
+        if order > 1 and self.model == C.Cavitation.TWO_PHASE:
+            ext[5] = extrapolation_weights(1, self._n_commits, dt, self._dt_accepted,
+                                           self._dt_before, self._dt_before2)[0]
 
     def _extrapolation_order(self):
         """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""
         order = self.extrapolate
         if order is True:
-            return {C.Cavitation.TWO_PHASE: 1, C.Cavitation.REYNOLDS: 2,
+            return {C.Cavitation.TWO_PHASE: 2, C.Cavitation.REYNOLDS: 2,
                     C.Cavitation.JFO: 2}.get(self.model, 3)
         return int(order)
 

@@ -17,6 +17,7 @@ from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, r
                        linear_residual_field, pressure_span, update_fraction_field,
                        mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
+from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
 
 #: Iterations after which a two-phase solve that has not converged is restarted with half
@@ -197,7 +198,7 @@ def third_difference(p_acc, p_prev, fixed):
 
 
 @jit
-def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor,
+def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor, T, prm,
                 extrapolated=True):
     """Trial field from the accepted ones, extrapolated in time:
     p = p_acc + ext[0] (p_acc - p_prev[0]) + ext[2] (p_prev[0] - p_prev[1])
@@ -207,12 +208,17 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
     negative extrapolated pressure is replaced by half the accepted one). p_floor > -inf
     (the complementarity models' cavitation pressure): only cells pressurised in every
     accepted field the extrapolation uses are extrapolated, and not below p_floor, so the
-    trial's cavitated set is the accepted one. extrapolated False: the accepted field
-    itself (the weights taken as 0)."""
+    trial's cavitated set is the accepted one. Two-phase with ext[5] != 0 (the linear
+    weight, set when the order is above 1): only cells fully filled (p above the
+    saturation pressure at their temperature T, prm[3:7] the gas parameters) in every
+    accepted field the extrapolation uses take the full order, the others the linear
+    one: across the saturation kink of F(p) a higher order overshoots. extrapolated
+    False: the accepted field itself (the weights taken as 0)."""
     n1, n2 = p.shape
     c1 = ext[0] if extrapolated else 0.0
     c2 = ext[2] if extrapolated else 0.0
     c3 = ext[4] if extrapolated else 0.0
+    c_lin = ext[5] if (extrapolated and two_phase) else 0.0
     p1 = p_prev[0]
     p2 = p_prev[1]
     p3 = p_prev[2]
@@ -228,6 +234,10 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
                 on = (pa > p_floor and pb > p_floor and pc > p_floor
                       and (c3 == 0.0 or pd > p_floor))
                 pn = pa + ((c1 * (pa - pb) + c2 * (pb - pc) + c3 * (pc - pd)) if on else 0.0)
+                if c_lin != 0.0:
+                    ps = saturation_pressure(T[i, j], prm[3], prm[4], prm[5], prm[6])
+                    if not (pa > ps and pb > ps and pc > ps and (c3 == 0.0 or pd > ps)):
+                        pn = pa + c_lin * (pa - pb)
                 p[i, j] = pn if pn > p_floor else p_floor
                 if pn < 0.0 and two_phase:
                     p[i, j] = 0.5 * pa
@@ -275,7 +285,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             c2[i, n2] = 0.0
     if ext[3] == 0.0:
         _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, model == MODEL_TWO_PHASE,
-                    p_floor)
+                    p_floor, T, prm)
     else:
         # held start (FilmHistory.hold_start): p, F as the caller left them; restarts
         # below still go back to the accepted history's warm start
@@ -300,7 +310,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                 if attempt > 1:
                     omega *= 0.5
                 _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, True, p_floor,
-                            False)
+                            T, prm, False)
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
@@ -330,7 +340,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             if attempt == 0 and not frozen:
                 continue
             if attempt > 0:
-                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor)
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor,
+                            T, prm)
             lim = max_iter
             if attempt == 0 and lim > FROZEN_MAX_ITER:
                 lim = FROZEN_MAX_ITER
