@@ -399,6 +399,18 @@ def _takes_correction(fixed, F, i, j, two_phase):
     return True
 
 
+@jit
+def _couple(D, lo, hi, K, L, g):
+    """A fine face of conductance g between aggregate K and its lower neighbour L on the
+    coarse stencils (lo, hi: the coupling rows towards the lower and the upper side);
+    inside one aggregate it cancels."""
+    if K != L:
+        D[K] += g
+        D[L] += g
+        lo[K] -= g
+        hi[L] -= g
+
+
 #: What a cell without correction next to one with it does in the coarse operator
 #: (_held_face): held (Dirichlet) or follows as a two-phase degassed cell. (The JFO
 #: analogue, a cavitated cell whose film fraction follows, saved 2-4 % of the warm
@@ -502,12 +514,7 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
             if tk:
                 ACT[K] = 1.0
                 if tl:
-                    L = am + (j >> s2)
-                    if K != L:
-                        D[K] += g
-                        D[L] += g
-                        W[K] -= g
-                        E[L] -= g
+                    _couple(D, W, E, K, am + (j >> s2), g)
                 else:
                     c = c1[i, j]
                     D[K] += _held_face(g, c if c > 0.0 else 0.0, im, j, fixed, F, dF, g1, c1,
@@ -526,11 +533,7 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
                 L = a1 + ((j - 1) >> s2)
                 if tk:
                     if t_prev:
-                        if K != L:
-                            D[K] += g
-                            D[L] += g
-                            S[K] -= g
-                            N[L] -= g
+                        _couple(D, S, N, K, L, g)
                     else:
                         c = c2[i, j]
                         D[K] += _held_face(g, c if c > 0.0 else 0.0, i, j - 1, fixed, F, dF,
