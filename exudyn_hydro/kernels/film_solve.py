@@ -252,7 +252,8 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     """Warm start, solve and balance one film in place.
 
     The trial field starts from the accepted one, extrapolated in time from the last
-    accepted fields (_warm_start; ext[0] = ext[2] = ext[4] = 0: no extrapolation). It depends
+    accepted fields (_warm_start; ext[0] = ext[2] = ext[4] = 0: no extrapolation; ext[5]:
+    the linear weight of the two-phase cells not filled throughout). It depends
     on the accepted history and dt only, so every trial of one time step still starts
     from the same field; ext[3] != 0: from p, F as they are (a Jacobian's difference
     solves, FilmHistory.hold_start). A
