@@ -222,11 +222,11 @@ class FilmHistory:
         ext[0], ext[2], ext[4] = extrapolation_weights(
             int(order), self._n_commits, dt, self._dt_accepted, self._dt_before,
             self._dt_before2)
-        # two-phase: the linear weight for the cells not filled throughout (_warm_start)
+        # two-phase: the linear weight dt / h1 for the cells not filled throughout
+        # (_warm_start); it exists wherever a higher order does (ext[0] != 0)
         ext[5] = 0.0
-        if order > 1 and self.model == C.Cavitation.TWO_PHASE:
-            ext[5] = extrapolation_weights(1, self._n_commits, dt, self._dt_accepted,
-                                           self._dt_before, self._dt_before2)[0]
+        if order > 1 and ext[0] != 0.0 and self.model == C.Cavitation.TWO_PHASE:
+            ext[5] = dt / self._dt_accepted
 
     def _extrapolation_order(self):
         """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""

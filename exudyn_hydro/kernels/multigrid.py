@@ -496,16 +496,17 @@ def build_coarse_follow(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, 
         S[k] = 0.0
         N[k] = 0.0
         ACT[k] = 0.0
-    # the correction-taking test is inlined and the previous cell's result carried along
-    # j: with helper calls per face (four per cell) this loop took 46 us on 64x16, 12 now
+    # one pass, the previous cell's correction test carried along j: with a helper call
+    # per face side (_face_sides, _coarse_face: four per cell) it took 46 us on 64x16,
+    # 12 now
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
         a1 = o + (i >> s1) * cm2
         am = o + (im >> s1) * cm2
         t_prev = False      # cell (i, j - 1) takes corrections
         for j in range(n2):
-            tk = fixed[i, j] < 0 and not (two_phase and F[i, j] < 1.0)
-            tl = fixed[im, j] < 0 and not (two_phase and F[im, j] < 1.0)
+            tk = _takes_correction(fixed, F, i, j, two_phase)
+            tl = _takes_correction(fixed, F, im, j, two_phase)
             K = a1 + (j >> s2)
             # face i-1/2 to the cell (im, j): inside an aggregate it cancels, between two
             # it couples them, to a cell without correction it adds its held part to the
