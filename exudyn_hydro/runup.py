@@ -70,6 +70,7 @@ import exudyn as exu
 from .elements.rotor import (RotorModel, AddStepFunction, RotorSimulationSettings,
                              MAX_MODIFIED_NEWTON_ITERATIONS)
 from .elements._coupling import held_differences
+from .elements.predictor import predicted_accelerations
 from .post.results import ResultWriter, result_paths
 from .rotor.speed import check_speed_profile
 from .rotor.timoshenko import DOFS_PER_NODE
@@ -176,6 +177,10 @@ class RunUpSettings:
         In a half-Sommerfeld whirl 8 saved 20 % of the film iterations (V1 coarse, 0.5-0.6
         s: 152 against 189 per step); in a two-phase whirl it gained nothing (V2: 378
         against 374); before the whirl the counts do not change (README, Benchmarks).
+    accelerationPredictor : bool
+        Newton starts every step from the last step's accelerations instead of Exudyn's
+        zero ones (``elements.predictor``): the same step solutions from nearer (first
+        residual 0.1-0.2 N instead of 8 N on the semi-floating-ring bench).
     solverType : exudyn.DynamicSolverType
         Must be implicit (GeneralizedAlpha or TrapezoidalIndex2).
     numberOfThreads : int
@@ -211,6 +216,7 @@ class RunUpSettings:
     newtonTolerance: float = 1e-6
     absoluteTolerance: float | None = None
     maxModifiedNewtonIterations: int = MAX_MODIFIED_NEWTON_ITERATIONS
+    accelerationPredictor: bool = True
     solverType: object = exu.DynamicSolverType.GeneralizedAlpha
     numberOfThreads: int = 1
     progress: bool = True
@@ -1191,7 +1197,9 @@ class RunUp:
         if continue_restart:
             self._initial_from_restart()
         try:
-            with held_differences(self.mbs):
+            with predicted_accelerations(self.mbs, sim, s.solverType,
+                                         active=s.accelerationPredictor), \
+                    held_differences(self.mbs):
                 ok = self.mbs.SolveDynamic(sim, solverType=s.solverType)
             err = None
         except Exception as e:  # a Python user function raised (exudyn ModelError)

@@ -35,6 +35,7 @@ from .._checks import check_integer
 from ..rotor.speed import check_speed_profile
 from ._threads import HookRunner
 from ._coupling import held_differences
+from .predictor import predicted_accelerations
 
 __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction",
            "RotorSimulationSettings", "SolveRotor"]
@@ -620,7 +621,7 @@ def RotorSimulationSettings(endTime, stepSize, spectralRadius=0.9, newtonToleran
 
 
 def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.GeneralizedAlpha,
-               heldDifferences=True):
+               heldDifferences=True, accelerationPredictor=True):
     """Check the settings against what is known to fail with Python force functions, then
     ``mbs.SolveDynamic``. Returns the solver's success flag.
 
@@ -628,6 +629,9 @@ def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.General
     start at the base solve's fields (about half the film iterations, derivatives good to
     1e-4 .. 2e-2; see ``elements._coupling.held_differences``); False: from the accepted
     history like the trial solves (derivatives good to ~1e-7).
+    ``accelerationPredictor``: Newton starts every step from the last step's accelerations
+    instead of Exudyn's zero ones (``elements.predictor``; the same step solutions, about
+    one force call per step fewer on the film benches).
     """
     implicit = (exu.DynamicSolverType.GeneralizedAlpha, exu.DynamicSolverType.TrapezoidalIndex2)
     if solverType not in implicit:
@@ -639,7 +643,9 @@ def SolveRotor(mbs, simulationSettings, solverType=exu.DynamicSolverType.General
                          "user functions (2 threads hung); parallelise inside numba instead")
     if not mbs.systemIsConsistent:
         mbs.Assemble()
-    if not heldDifferences:
-        return mbs.SolveDynamic(simulationSettings, solverType=solverType)
-    with held_differences(mbs):
-        return mbs.SolveDynamic(simulationSettings, solverType=solverType)
+    with predicted_accelerations(mbs, simulationSettings, solverType,
+                                 active=accelerationPredictor):
+        if not heldDifferences:
+            return mbs.SolveDynamic(simulationSettings, solverType=solverType)
+        with held_differences(mbs):
+            return mbs.SolveDynamic(simulationSettings, solverType=solverType)
