@@ -16,7 +16,7 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
     python scripts/bench_bearings.py [--steps 200] [--warmup 200] [--grid 64 16]
                                      [--case all] [--fd central] [--json out.json]
                                      [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
-                                     [--reference]
+                                     [--reference] [--no-predictor]
 
 Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
 the timed steps only (after the warm-up, which also covers the violent release: the first
@@ -117,9 +117,10 @@ def build_sfr(grid, omega=3000.0, film_tol=None):
 
 
 def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, threads=None,
-             held=True, record=None):
+             held=True, record=None, predictor=True):
     """Time ``steps`` steps after ``warmup``; ``record``: a list that receives the ODE2
-    coordinates after every step (m, rad); ``held``: SolveRotor's heldDifferences."""
+    coordinates after every step (m, rad); ``held``, ``predictor``: SolveRotor's
+    heldDifferences and accelerationPredictor."""
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor, AddStepFunction
     from exudyn_hydro.runup import default_absolute_tolerance, RunUpSettings
     SC, mbs, it, bs = build(grid, film_tol=film_tol)
@@ -150,7 +151,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
     newton.setdefault("absoluteTolerance", default_absolute_tolerance(mbs, model))
     newton.setdefault("spectralRadius", RunUpSettings().spectralRadius)
     s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **newton)
-    ok = SolveRotor(mbs, s, heldDifferences=held)
+    ok = SolveRotor(mbs, s, heldDifferences=held, accelerationPredictor=predictor)
     end = counters()
     st = np.diff(np.array(stamps))[warmup:]
     n = len(st)
@@ -196,6 +197,9 @@ def main():
                          "accepted history and Newton to 1e-9 N, and print the largest "
                          "difference of the coordinates over all steps (the accuracy of "
                          "the speed settings)")
+    ap.add_argument("--no-predictor", action="store_true",
+                    help="Newton from Exudyn's zero-acceleration prediction "
+                         "(SolveRotor(accelerationPredictor=False))")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     from exudyn_hydro.elements._coupling import Coupling
@@ -204,14 +208,14 @@ def main():
                                  ("newtonTolerance", a.rtol),
                                  ("absoluteTolerance", a.atol)) if v is not None}
     res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton,
-           "film_tol": a.film_tol}
+           "film_tol": a.film_tol, "predictor": not a.no_predictor}
     cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
             continue
         q_run = [] if a.reference else None
         r = run_case(b, tuple(a.grid), a.steps, h, a.warmup, newton, a.film_tol, a.threads,
-                     record=q_run)
+                     record=q_run, predictor=not a.no_predictor)
         res[name] = r
         if a.reference:
             q_ref = []

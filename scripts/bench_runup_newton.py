@@ -10,7 +10,7 @@ the films' tolerance. A benchmark, not a test:
 
     python scripts/bench_runup_newton.py [--level V1] [--max-mod 3] [--film-tol 1e-7]
                                          [--end 0.8] [--steps-per-rev 50] [--rho 0.6]
-                                         [--json out.json]
+                                         [--no-predictor] [--json out.json]
 """
 import argparse
 import json
@@ -32,7 +32,7 @@ from exudyn_hydro.elements import AddStepFunction  # noqa: E402
 WINDOWS = ((0.05, 0.3), (0.5, 0.8))
 
 
-def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
+def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None, predictor=True):
     """Counters per step in WINDOWS (clipped to ``end``), wall time (s), end amplitudes."""
     if max_mod is not None:
         orig = RU.RotorSimulationSettings
@@ -50,7 +50,7 @@ def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
                     f.tolerance = film_tol
     s = RU.RunUpSettings(stepSize=step, outputPeriod=2 * step, progress=False,
                          resultPath=os.path.join(tempfile.mkdtemp(), "newton"),
-                         staticGuess=0.5, endTime=end,
+                         staticGuess=0.5, endTime=end, accelerationPredictor=predictor,
                          **({} if rho is None else {"spectralRadius": rho}))
     ru = RU.RunUp(m["mbs"], m["rotor"], s, stations={"compressor": m["stations"]["compressor"]},
                   bearings=m["bearings"])
@@ -70,6 +70,7 @@ def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None):
     wall = time.perf_counter() - wall
     r = np.array(rows)
     out = {"level": level, "max_mod": max_mod, "film_tol": film_tol, "wall_s": wall,
+           "predictor": predictor,
            "steps_per_rev": steps_per_rev}
     for a, b in WINDOWS:
         sel = (r[:, 0] > a) & (r[:, 0] < min(b, end))
@@ -96,11 +97,16 @@ def main():
                     help="time steps per revolution at the end speed (the model's 50)")
     ap.add_argument("--rho", type=float, default=None,
                     help="generalized-alpha spectral radius (default: RunUpSettings')")
+    ap.add_argument("--no-predictor", action="store_true",
+                    help="Newton from Exudyn's zero-acceleration prediction "
+                         "(RunUpSettings.accelerationPredictor=False)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
-    res = run(a.level, a.max_mod, a.film_tol, a.end, a.steps_per_rev, a.rho)
+    res = run(a.level, a.max_mod, a.film_tol, a.end, a.steps_per_rev, a.rho,
+              not a.no_predictor)
     print(f"turbocharger {a.level} (coarse), {a.steps_per_rev} steps per revolution, run-up "
-          f"to {a.end} s: wall {res['wall_s']:.0f} s")
+          f"to {a.end} s, {'with' if res['predictor'] else 'without'} the acceleration "
+          f"predictor: wall {res['wall_s']:.0f} s")
     for k, v in res.items():
         if isinstance(v, dict):
             print(f"  {k}: {v['force_calls']:.2f} force calls, {v['jacobians']:.3f} "

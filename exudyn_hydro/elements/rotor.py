@@ -41,17 +41,20 @@ __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction"
            "RotorSimulationSettings", "SolveRotor"]
 
 _ROTOR_KEY = "exudyn_hydro"
-#: A step with this many force calls (3 Newton iterations) renews a Jacobian that is at
+#: A step with this many force calls (2 Newton iterations) renews a Jacobian that is at
 #: least JACOBIAN_MIN_AGE steps old for the next step. Modified Newton otherwise keeps a
 #: Jacobian for as long as it converges within maxModifiedNewtonIterations: the Jeffcott
 #: bench kept the one of its violent start for hundreds of steps, contracting 0.25 per
 #: iteration instead of 0.004. scripts/bench_bearings.py, force calls per step (Jeffcott /
 #: semi-floating ring), with film evaluations per film and step: never 4.26 / 4.29 (4.26 /
 #: 4.85); (4, 5) 2.83 / 3.65 (2.90 / 5.06: 0.185 Jacobians per step); (4, 10) 2.82 / 3.84
-#: (2.90 / 4.71); (4, 20) 2.94 / 4.12; (5, 5) 3.29 / 3.88. The run-up renews on Omega
-#: already; its counts do not change.
-SLOW_STEP_CALLS = 4
-JACOBIAN_MIN_AGE = 10
+#: (2.90 / 4.71); (4, 20) 2.94 / 4.12; (5, 5) 3.29 / 3.88 -- all from Exudyn's zero-
+#: acceleration prediction. With the acceleration predictor (elements.predictor) a step
+#: that converges takes 2 calls, and film iterations per film and step are: (4, 10) 9.4 /
+#: 14.9; (4, 5) 9.4 / 15.6; (3, 5) 8.0 / 17.3; (3, 10) 8.0 / 15.2; (3, 20) 8.0 / 15.0
+#: (2.02 / 3.60 force calls). The run-up renews on Omega already.
+SLOW_STEP_CALLS = 3
+JACOBIAN_MIN_AGE = 20
 
 
 class RotorModel:
