@@ -57,6 +57,7 @@ return, with an object under ``'bearing'``) or directly as objects; an object co
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import sys
@@ -324,6 +325,7 @@ _RENAME = {"eccentricity": "eps", "h_min": "hmin", "p_max": "pmax",
            "ring_phi_x": "ring.phix", "ring_phi_y": "ring.phiy", "ring_omega": "ring.omega"}
 
 
+@functools.lru_cache(maxsize=None)
 def _column_key(key):
     """``inner_h_min`` -> ``inner.hmin`` (film outputs of ring bearings), ``h_min`` -> ``hmin``."""
     for pre in ("inner_", "outer_"):

@@ -100,7 +100,7 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
     penetration |e(z)| - c. A force F at axial position z gives the moments
     (Mx, My) = (-z Fy, z Fx).
     """
-    ex, ey, px, py = kin[0], kin[1], kin[2], kin[3]
+    ex, ey, px, py = kin[:4].tolist()    # floats: numpy scalars are slower here
     for z in (-half_length, half_length):
         x = ex + z * py
         y = ey - z * px
@@ -363,14 +363,21 @@ class Coupling:
         ka = self._kin_acc
         if ka is None:
             return True
-        ke = ka
         h = t - self._t_commit
+        w = 0.0
+        kp = ka
         if self._kin_acc_prev is not None and 0.0 < h <= 2.0 * self._dt_acc:
-            ke = ka + (h / self._dt_acc) * (ka - self._kin_acc_prev)
-        k = self._kin
-        sc = self._kin_scale(k)
-        return (np.max(np.abs(k - self._kin_base) / sc)
-                < np.max(np.abs(k - ke) / sc))
+            w = h / self._dt_acc
+            kp = self._kin_acc_prev
+        # plain floats: numpy's temporaries on 11 entries cost ~40 us per call
+        d_base = d_ext = 0.0
+        for x, b, a, ap, sc in zip(self._kin.tolist(), self._kin_base.tolist(), ka.tolist(),
+                                   kp.tolist(), self._kin_scale(self._kin).tolist()):
+            d = abs(x - b) / sc
+            d_base = d if d > d_base else d_base
+            d = abs(x - (a + w * (a - ap))) / sc
+            d_ext = d if d > d_ext else d_ext
+        return d_base < d_ext
 
     def _kin_scale(self, k):
         """Scales of the kinematics entries (their units) for ``_chain_is_nearer``."""
@@ -522,8 +529,8 @@ class JournalCoupling(JournalFilmLoads, Coupling):
 
     def _set_kin(self, t, q, q_t):
         ql, vl, kin = self._ql, self._vl, self._kin
-        np.take(q, self.dofs, out=ql)
-        np.take(q_t, self.dofs, out=vl)
+        q.take(self.dofs, out=ql)
+        q_t.take(self.dofs, out=vl)
         np.dot(self.A, ql, out=kin[0:4])
         np.dot(self.A, vl, out=kin[4:8])
         if self._rotor_spin:
@@ -649,8 +656,8 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         self._scale = (bearing.total_clearance, r)
 
     def _set_kin(self, t, q, q_t):
-        np.take(q, self.dofs, out=self._ql)
-        np.take(q_t, self.dofs, out=self._vl)
+        q.take(self.dofs, out=self._ql)
+        q_t.take(self.dofs, out=self._vl)
         k = self._kin
         k[0:3] = self._ql       # dofs ordered uz, phi_x, phi_y
         k[3:6] = self._vl

@@ -20,6 +20,9 @@ FREEZE_MAX_AGE = 50
 #: and the cubic takes half-Sommerfeld solves from 1.3 / - / 3.0 / 4.6 / 7.8 iterations
 #: (quadratic) to 2.1 / - / 2.1 / 3.0 / 6.9.
 CUBIC_GATE = 3.0
+#: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
+_QUADRATIC_MODELS = frozenset((C.Cavitation.TWO_PHASE, C.Cavitation.REYNOLDS,
+                               C.Cavitation.JFO))
 
 
 class FilmConvergenceError(RuntimeError):
@@ -120,6 +123,7 @@ class FilmHistory:
         self._dt_before2 = float("inf")    # and the one before that
         self._third = 0.0                  # third difference of the accepted fields
         self._n_commits = 0
+        self._ext_key = None    # (order, dt) of the warm-start weights in _ext
         self._freeze_age = 0
         self._freeze_iters = 0
         self._frozen = None     # copy of the frozen operator (the kernels use the workspace)
@@ -218,9 +222,15 @@ class FilmHistory:
         order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
             order = 2
+        # the weights depend on the history only through commits (which clear the key),
+        # so the solves of one time step compute them once (~30 us of Python each)
+        key = (order, dt)
+        if key == self._ext_key:
+            return
+        self._ext_key = key
         ext = self._ext
         ext[0], ext[2], ext[4] = extrapolation_weights(
-            int(order), self._n_commits, dt, self._dt_accepted, self._dt_before,
+            order, self._n_commits, dt, self._dt_accepted, self._dt_before,
             self._dt_before2)
         # two-phase: the linear weight dt / h1 for the cells not filled throughout
         # (_warm_start); it exists wherever a higher order does (ext[0] != 0)
@@ -232,8 +242,7 @@ class FilmHistory:
         """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""
         order = self.extrapolate
         if order is True:
-            return {C.Cavitation.TWO_PHASE: 2, C.Cavitation.REYNOLDS: 2,
-                    C.Cavitation.JFO: 2}.get(self.model, 3)
+            return 2 if self.model in _QUADRATIC_MODELS else 3
         return int(order)
 
     @property
@@ -259,6 +268,7 @@ class FilmHistory:
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
+        self._ext_key = None
         if self._n_commits >= 4 and self._extrapolation_order() >= 3:
             self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
@@ -314,6 +324,7 @@ class FilmHistory:
         if self.model == C.Cavitation.TWO_PHASE:
             self._F_acc[:] = self.lubricant.fraction(self._p_acc, self._T)
         self._n_commits = 0
+        self._ext_key = None
         self._third = 0.0
         self._ext[1] = 0.0
         self._frozen = None
@@ -352,6 +363,7 @@ class FilmHistory:
         self._dt_before2 = float(state.get("dt_before2", float("inf")))
         self._third = float(state.get("third_difference", 0.0))
         self._n_commits = int(state.get("n_commits", 0))
+        self._ext_key = None
         op = state.get("operator")
         self.release_start()
         self._ext[1] = 0.0
