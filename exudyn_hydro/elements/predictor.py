@@ -54,7 +54,6 @@ class AccelerationPredictor:
     def __init__(self, factors, previous=None):
         self.b, self.g = factors
         self.previous = previous
-        self.steps = 0      #: predictions made
 
     def __call__(self, mbs, t, newtonIt, discontinuousIt):
         if newtonIt == 0:
@@ -67,7 +66,6 @@ class AccelerationPredictor:
                 sd.SetODE2Coordinates(q)
                 sd.SetODE2Coordinates_t(v)
                 sd.SetODE2Coordinates_tt(a)
-                self.steps += 1
         if self.previous:
             self.previous(mbs, t, newtonIt, discontinuousIt)
 
