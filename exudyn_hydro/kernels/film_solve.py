@@ -85,6 +85,10 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     Li, Si, Lj: line factor scratch (reynolds.factor_lines); R, bsrc: (n1, n2) scratch
     for the residual and the full-film right-hand side (two-phase: the filled-set snapshot).
     over: over-correction of the coarse correction (multigrid.OVER; 1.0 after a divergence).
+    Two-phase, ``frozen``: the coarse hierarchy in the workspace (built by the previous
+    solve of this film, for the filled set in bsrc) serves as long as the filled set is
+    the same, also in the first iteration (a held start, whose state lies a Newton update
+    or a difference step from that solve's); else it is built in the first iteration.
     A diverging iteration (the update 1000 times its best, or NaN) stops early, as does a
     stalled two-phase one, so that solve_film can restart it; returns True then.
     stats[0] <- iterations, stats[1] <- last relative pressure update,
@@ -117,7 +121,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             # the fixed full-film one, and the slopes of the degassed cells at the fronts
             # (multigrid._held_face): rebuild it only when the filled set has changed
             changed = _filled_set_changed(F, bsrc)
-            if it == 1 or changed:
+            if changed or (it == 1 and not frozen):
                 build_coarse(p, F, dF, g1, c1, g2, c2, a_st, h, hdot, inv_dt, fixed, True,
                              nl, m1, m2, off, first, ratio, A, wl)
             residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
@@ -316,10 +320,13 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             lim = max_iter
             if attempt < TWO_PHASE_RETRIES and lim > TWO_PHASE_STALL:
                 lim = TWO_PHASE_STALL
+            # a held start keeps the coarse hierarchy of the solve it is held at (while the
+            # filled set stays); a restart from the accepted field builds its own
+            keep = attempt == 0 and ext[3] != 0.0
             early = solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
                                  h, hdot, F_acc, inv_dt, fixed, True, T, prm[3], prm[4],
                                  prm[5], prm[6], omega, tol, lim, w1, w2, stats, m1, m2, off,
-                                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, OVER, False)
+                                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, OVER, keep)
             total += stats[0]
             # restart only a diverged or stalled solve, not one that used up max_iter
             if stats[3] == 1.0 or not (early or lim < max_iter):
