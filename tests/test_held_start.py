@@ -110,3 +110,64 @@ def test_held_start_thrust_film():
 def test_hold_before_a_solve_is_an_error():
     with pytest.raises(RuntimeError, match="before any solve"):
         film("half-sommerfeld").hold_start()
+
+
+def _element_after_steps(steps=20, h=5e-5):
+    """A Jeffcott rotor on two two-phase 32x8 films after ``steps`` time steps: the
+    element of station 0 and the model's state."""
+    import exudyn as exu
+    from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed
+    from exudyn_hydro.elements import (CreateRotor, CreateLinearBearing, CreateJournalBearing,
+                                       RotorSimulationSettings, SolveRotor)
+    lub = eh.Lubricant.isoviscous(0.005, 850.0, alpha_b=0.085, r0=1e-3, p0=1e5)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=20e-6)
+    rot = Rotor.uniform(0.2, 2, ShaftSection(outer_diameter=0.02),
+                        disks=(Disk(1, 3.0, 2e-3, 1e-3),))
+    q0 = np.zeros(rot.n_dof)
+    for n in range(3):
+        q0[5 * n], q0[5 * n + 1] = 2e-6, -8e-6
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    it = CreateRotor(mbs, rot, ConstantSpeed(600.0), gravity=[0, -9.81, 0],
+                     initialCoordinates=q0)
+    CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
+    bs = [CreateJournalBearing(mbs, it, s, eh.JournalFilm(geo, lub, n_circ=32, n_axial=8,
+                                                          cavitation="two-phase"),
+                               name=f"b{s}")["bearing"] for s in (0, 2)]
+    mbs.Assemble()
+    assert SolveRotor(mbs, RotorSimulationSettings(steps * h, h, spectralRadius=0.6))
+    return mbs, it["model"], bs[0].couplings[0], mbs.systemData.GetTime() + h
+
+
+def _second_jacobian(predict, monkeypatch):
+    """Iterations of a coupling's second held Jacobian (the first one at a state 1e-3 c
+    away) and its (Jq, Jv)."""
+    from exudyn_hydro.elements import _coupling as CP
+    monkeypatch.setattr(CP, "PREDICT_COLUMNS", predict)
+    mbs, model, c, t = _element_after_steps()
+    q, v = model.coordinates()
+    with CP.held_differences(mbs):
+        c.force(t, q, v)
+        c.jacobian(t, q, v)
+        q2 = q.copy()
+        q2[0] += 2e-8
+        c.force(t, q2, v)
+        n0 = c.iterations
+        _, Jq, Jv = c.jacobian(t, q2, v)
+        n = c.iterations - n0
+    return n, Jq, Jv, (mbs, model, c, t, q2, v)
+
+
+def test_predicted_columns_are_the_derivative_in_fewer_iterations(monkeypatch):
+    """A difference column that starts from the base field plus the previous Jacobian's
+    field derivative times its step (``_coupling.PREDICT_COLUMNS``) needs fewer film
+    iterations than one held at the base field, and its quotient is still the derivative:
+    within 5e-3 of the accurate Jacobian (held columns: 4.5e-4 here), whose columns
+    all start from the accepted history."""
+    n_pred, Jq, Jv, (mbs, model, c, t, q2, v) = _second_jacobian(True, monkeypatch)
+    n_held, Jq_h, Jv_h, _ = _second_jacobian(False, monkeypatch)
+    c.force(t, q2, v)                      # outside held_differences: accurate columns
+    _, Jq_a, Jv_a = c.jacobian(t, q2, v)
+    for J, Ja in ((Jq, Jq_a), (Jv, Jv_a), (Jq_h, Jq_a), (Jv_h, Jv_a)):
+        assert np.abs(J - Ja).max() < 5e-3 * np.abs(Ja).max()
+    assert n_pred < 0.8 * n_held, (n_pred, n_held)

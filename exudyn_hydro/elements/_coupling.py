@@ -144,6 +144,11 @@ MAX_RESIDUAL_TOLERANCE = 1e-5
 #: Swift-Stieber films started in contact then failed in Newton, tests/
 #: test_bearing_elements.py::test_semi_floating_ring_newton_law_for_the_bushing).
 _COMPLEMENTARITY = (C.Cavitation.REYNOLDS, C.Cavitation.JFO)
+#: Inside ``held_differences``, a difference column j starts from the base solve's
+#: field plus h_j times the field derivative dp/dk_j that column j of the film's
+#: previous Jacobian found, instead of from the base field itself (not for the
+#: complementarity models, whose cavitated set the start fixes).
+PREDICT_COLUMNS = True
 
 
 @contextlib.contextmanager
@@ -217,7 +222,8 @@ class Coupling:
         self._kin_acc = None        # kinematics of the last two commits, and the step
         self._kin_acc_prev = None   # between them (s): the history's trajectory
         self._dt_acc = 0.0
-        self.error = None
+        self._sens = {}             # film index -> (base, dp/dk per entry, known): see
+        self.error = None           # _column_predictors
 
     # -- subclass interface -------------------------------------------------------
     def _solve(self, dt):           # solve at self._kin; returns the raw output vector
@@ -298,24 +304,62 @@ class Coupling:
         for f in films:     # the columns start from the last (base) solve's fields
             if not f.held:  # (chained: already held at the step's latest base solve)
                 f.hold_start()
+        pred = self._column_predictors(films) if PREDICT_COLUMNS else ()
         try:
             for col, (j, hj) in enumerate(zip(index, steps)):
                 kin[:] = k0
                 kin[j] += hj
-                fp = self._loads(t, dt).copy()
+                fp = self._column_loads(t, dt, pred, j, hj).copy()
                 if D is None:
                     D = np.empty((fp.size, len(steps)))
                 if f0 is None:
                     kin[j] -= 2.0 * hj
-                    D[:, col] = (fp - self._loads(t, dt)) / (2.0 * hj)
+                    D[:, col] = (fp - self._column_loads(t, dt, pred, j, -hj)) / (2.0 * hj)
                 else:
                     D[:, col] = (fp - f0) / hj
         finally:
+            for f, base, _, _ in pred:     # back to the base solve's fields
+                f._p_hold[:] = base
             if not (self.chain and CHAIN_BASE_SOLVES):
                 for f in films:
                     f.release_start()
         kin[:] = k0
         return D
+
+    def _column_predictors(self, films):
+        """(film, base field, sensitivities, known flags) of the films whose difference
+        columns start from a predicted field (``PREDICT_COLUMNS``); the base is the held
+        start. Buffers are allocated at the first Jacobian only."""
+        out = []
+        store = self._sens
+        for k, f in enumerate(films):
+            if f.model in _COMPLEMENTARITY:
+                continue
+            buf = store.get(k)
+            if buf is None:
+                n = self._kin.size
+                buf = store[k] = (np.empty_like(f._p_hold),
+                                  np.zeros((n,) + f._p_hold.shape), np.zeros(n, bool))
+            buf[0][:] = f._p_hold
+            out.append((f,) + buf)
+        return out
+
+    def _column_loads(self, t, dt, pred, j, hj):
+        """Loads at self._kin (a difference step hj in entry j) with every predicted film
+        starting from base + hj dp/dk_j of its previous column j, then storing this
+        column's dp/dk_j."""
+        for f, base, sens, known in pred:
+            if known[j]:
+                np.multiply(sens[j], hj, out=f._p_hold)
+                f._p_hold += base
+                # an absolute pressure cannot go negative: keep the base there
+                np.copyto(f._p_hold, base, where=f._p_hold <= 0.0)
+        out = self._loads(t, dt)
+        for f, base, sens, known in pred:
+            np.subtract(f._p, base, out=sens[j])
+            sens[j] *= 1.0 / hj
+            known[j] = np.isfinite(sens[j]).all()
+        return out
 
     def _held_base(self):
         """After a base solve inside ``held_differences``: the step's following solves
@@ -432,7 +476,10 @@ class Coupling:
                 "kin_acc": None if self._kin_acc is None else self._kin_acc.copy(),
                 "kin_acc_prev": (None if self._kin_acc_prev is None
                                  else self._kin_acc_prev.copy()),
-                "dt_acc": self._dt_acc}
+                "dt_acc": self._dt_acc,
+                # the difference columns' predicted starts (_column_predictors)
+                "column_sensitivities": {str(k): {"dp_dk": b[1].copy(), "known": b[2].copy()}
+                                         for k, b in self._sens.items()}}
 
     def set_state(self, state):
         self._t_commit = state["t_commit"]
@@ -442,6 +489,11 @@ class Coupling:
         self._dt_acc = float(state.get("dt_acc", 0.0))
         self._t_base = math.nan
         self._calls_in_step = 0
+        self._sens = {}
+        for k, v in (state.get("column_sensitivities") or {}).items():
+            sens = np.array(v["dp_dk"], dtype=float)
+            self._sens[int(k)] = (np.empty(sens.shape[1:]), sens,
+                                  np.array(v["known"], dtype=bool).reshape(-1))
         for f, s in zip(self.films(), state["films"]):
             f.set_state(s)
 
