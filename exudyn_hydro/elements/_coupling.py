@@ -319,7 +319,7 @@ class Coupling:
                     D[:, col] = (fp - f0) / hj
         finally:
             for f, base, _, _ in pred:     # back to the base solve's fields
-                f._p_hold[:] = base
+                f.held_pressure[:] = base
             if not (self.chain and CHAIN_BASE_SOLVES):
                 for f in films:
                     f.release_start()
@@ -335,12 +335,13 @@ class Coupling:
         for k, f in enumerate(films):
             if f.model in _COMPLEMENTARITY:
                 continue
+            held = f.held_pressure
             buf = store.get(k)
             if buf is None:
                 n = self._kin.size
-                buf = store[k] = (np.empty_like(f._p_hold),
-                                  np.zeros((n,) + f._p_hold.shape), np.zeros(n, bool))
-            buf[0][:] = f._p_hold
+                buf = store[k] = (np.empty_like(held), np.zeros((n,) + held.shape),
+                                  np.zeros(n, bool))
+            buf[0][:] = held
             out.append((f,) + buf)
         return out
 
@@ -350,13 +351,14 @@ class Coupling:
         column's dp/dk_j."""
         for f, base, sens, known in pred:
             if known[j]:
-                np.multiply(sens[j], hj, out=f._p_hold)
-                f._p_hold += base
+                start = f.held_pressure
+                np.multiply(sens[j], hj, out=start)
+                start += base
                 # an absolute pressure cannot go negative: keep the base there
-                np.copyto(f._p_hold, base, where=f._p_hold <= 0.0)
+                np.copyto(start, base, where=start <= 0.0)
         out = self._loads(t, dt)
         for f, base, sens, known in pred:
-            np.subtract(f._p, base, out=sens[j])
+            np.subtract(f.pressure, base, out=sens[j])
             sens[j] *= 1.0 / hj
             known[j] = np.isfinite(sens[j]).all()
         return out

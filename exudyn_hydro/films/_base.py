@@ -206,6 +206,13 @@ class FilmHistory:
         """True while solves start from held fields (``hold_start``)."""
         return self._held
 
+    @property
+    def held_pressure(self):
+        """The pressure field (Pa) that held solves start from (``hold_start``), in place:
+        a caller may write a predicted start into it (the difference columns of
+        ``elements._coupling``)."""
+        return self._p_hold
+
     def release_start(self):
         """Back to solves that start from the accepted history (see ``hold_start``)."""
         self._held = False
