@@ -113,28 +113,11 @@ def test_hold_before_a_solve_is_an_error():
 
 
 def _element_after_steps(steps=20, h=5e-5):
-    """A Jeffcott rotor on two two-phase 32x8 films after ``steps`` time steps: the
-    element of station 0 and the model's state."""
-    import exudyn as exu
-    from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed
-    from exudyn_hydro.elements import (CreateRotor, CreateLinearBearing, CreateJournalBearing,
-                                       RotorSimulationSettings, SolveRotor)
-    lub = eh.Lubricant.isoviscous(0.005, 850.0, alpha_b=0.085, r0=1e-3, p0=1e5)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=20e-6)
-    rot = Rotor.uniform(0.2, 2, ShaftSection(outer_diameter=0.02),
-                        disks=(Disk(1, 3.0, 2e-3, 1e-3),))
-    q0 = np.zeros(rot.n_dof)
-    for n in range(3):
-        q0[5 * n], q0[5 * n + 1] = 2e-6, -8e-6
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    it = CreateRotor(mbs, rot, ConstantSpeed(600.0), gravity=[0, -9.81, 0],
-                     initialCoordinates=q0)
-    CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
-    bs = [CreateJournalBearing(mbs, it, s, eh.JournalFilm(geo, lub, n_circ=32, n_axial=8,
-                                                          cavitation="two-phase"),
-                               name=f"b{s}")["bearing"] for s in (0, 2)]
-    mbs.Assemble()
+    """The Jeffcott rotor of tests/jeffcott.py (32x8 films) released 2 um right and 8 um
+    low, after ``steps`` time steps: the element of station 0 and the model's state."""
+    import jeffcott as J
+    from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor
+    SC, mbs, it, bs = J.build(J.station_offsets(2e-6, -8e-6))
     assert SolveRotor(mbs, RotorSimulationSettings(steps * h, h, spectralRadius=0.6))
     return mbs, it["model"], bs[0].couplings[0], mbs.systemData.GetTime() + h
 

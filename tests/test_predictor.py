@@ -1,7 +1,5 @@
 """Newton's starting point (elements.predictor): the integrator's own formulas, the same
 step solutions, fewer force calls on a rotor in an orbit."""
-import math
-
 import numpy as np
 import pytest
 import exudyn as exu
@@ -9,11 +7,11 @@ from exudyn.itemInterface import (NodeGenericODE2, ObjectGenericODE2, MarkerNode
                                   LoadCoordinate, NodeRigidBodyRotVecLG)
 
 import exudyn_hydro as eh
-from exudyn_hydro.rotor import Rotor, Disk, ShaftSection, ConstantSpeed, Unbalance
-from exudyn_hydro.elements import (CreateRotor, CreateLinearBearing, CreateJournalBearing,
-                                   RotorSimulationSettings, SolveRotor)
-from exudyn_hydro.elements.predictor import (AccelerationPredictor, predicted_accelerations,
-                                             predictor_factors, has_lie_group_nodes)
+from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor
+from exudyn_hydro.elements.predictor import (predicted_accelerations, predictor_factors,
+                                             has_lie_group_nodes)
+
+import jeffcott as J
 
 M, F = 2.0, 3.0         # kg, N
 
@@ -91,27 +89,12 @@ def test_lie_group_systems_are_left_alone():
         assert mbs.GetPreNewtonResidualUserFunction() == 0
 
 
-def _jeffcott(om=600.0, grid=(32, 8)):
-    lub = eh.Lubricant.isoviscous(0.005, 850.0, alpha_b=0.085, r0=1e-3, p0=1e5)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=20e-6)
-    rot = Rotor.uniform(0.2, 2, ShaftSection(outer_diameter=0.02),
-                        disks=(Disk(1, 3.0, 2e-3, 1e-3),), unbalances=(Unbalance(1, 3e-5),))
-
-    def film():
-        return eh.JournalFilm(geo, lub, n_circ=grid[0], n_axial=grid[1],
-                              cavitation="two-phase")
-    op = eh.operating_point(film(), om, load=rot.mass * 9.81 / 2, coefficients=False)
-    q0 = np.zeros(rot.n_dof)
-    for n in range(3):
-        q0[5 * n], q0[5 * n + 1] = op.ex, op.ey
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
-    it = CreateRotor(mbs, rot, ConstantSpeed(om), gravity=[0, -9.81, 0],
-                     initialCoordinates=q0)
-    CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
-    bs = [CreateJournalBearing(mbs, it, s, film(), name=f"b{s}")["bearing"] for s in (0, 2)]
-    mbs.Assemble()
-    return SC, mbs, it, bs
+def _jeffcott():
+    """The unbalanced Jeffcott rotor of tests/jeffcott.py released on its static
+    equilibrium (each film carrying half the weight)."""
+    op = eh.operating_point(J.film(), J.OMEGA, load=J.rotor().mass * 9.81 / 2,
+                            coefficients=False)
+    return J.build(J.station_offsets(op.ex, op.ey), unbalance=3e-5)
 
 
 def _orbit(predict, steps=300, h=5e-5):

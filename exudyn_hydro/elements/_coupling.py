@@ -222,8 +222,10 @@ class Coupling:
         self._kin_acc = None        # kinematics of the last two commits, and the step
         self._kin_acc_prev = None   # between them (s): the history's trajectory
         self._dt_acc = 0.0
-        self._sens = {}             # film index -> (base, dp/dk per entry, known): see
-        self.error = None           # _column_predictors
+        # film index -> (base field, dp/dk per kinematics entry, entry known), see
+        # _column_predictors
+        self._sens = {}
+        self.error = None
 
     # -- subclass interface -------------------------------------------------------
     def _solve(self, dt):           # solve at self._kin; returns the raw output vector
@@ -354,7 +356,8 @@ class Coupling:
                 start = f.held_pressure
                 np.multiply(sens[j], hj, out=start)
                 start += base
-                # an absolute pressure cannot go negative: keep the base there
+                # no start at or below zero absolute pressure (the two-phase F(p) has
+                # no slope to leave it by): keep the base there, for every model alike
                 np.copyto(start, base, where=start <= 0.0)
         out = self._loads(t, dt)
         for f, base, sens, known in pred:
