@@ -31,6 +31,8 @@ import time
 
 import numpy as np
 
+import host_reference
+
 
 def _versions():
     import exudyn
@@ -209,6 +211,8 @@ def main():
                                  ("absoluteTolerance", a.atol)) if v is not None}
     res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton,
            "film_tol": a.film_tol, "predictor": not a.no_predictor}
+    res["host_reference_us_before"] = host_reference.reference_us()
+    print(host_reference.line())
     cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}
     for name, (b, h) in cases.items():
         if a.case not in (name, "all"):
@@ -239,6 +243,8 @@ def main():
               f"mean {r['mean_us_per_step']:.0f} us/step, "
               f"atol {r['absolute_tolerance']:.2g} N, "
               f"ok={r['ok']}")
+    res["host_reference_us_after"] = host_reference.reference_us()
+    print(host_reference.line())
     print(json.dumps(res["versions"]))
     if a.json:
         with open(a.json, "w") as fh:

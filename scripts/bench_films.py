@@ -27,6 +27,8 @@ import time
 
 import numpy as np
 
+import host_reference
+
 
 def case(model, n_circ, n_axial):
     import exudyn_hydro as eh
@@ -97,6 +99,8 @@ def main():
           f"{np.__version__}, Python {platform.python_version()}, {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores")
     from exudyn_hydro.elements._coupling import ONLINE_FILM_TOLERANCE
+    ref_before = host_reference.reference_us()
+    print(host_reference.line())
     rows = []
     print(f"{'model':>16} {'grid':>7} {'step':>6} {'tol':>6} {'median us':>10} "
           f"{'IQR us':>15} {'iterations':>10} {'commit us':>10}")
@@ -112,11 +116,15 @@ def main():
                     print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {step:6.0e} {tol:6.0e} "
                           f"{med * 1e6:10.1f} {q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.1f} "
                           f"{cm * 1e6:10.1f}")
+    ref_after = host_reference.reference_us()
+    print(host_reference.line())
     ct = compile_time()
     print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump(dict(rows=rows, compile_s=ct), fh, indent=1)
+            json.dump(dict(rows=rows, compile_s=ct,
+                           host_reference_us=dict(before=ref_before, after=ref_after)),
+                      fh, indent=1)
 
 
 if __name__ == "__main__":

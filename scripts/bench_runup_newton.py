@@ -24,6 +24,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
+import host_reference  # noqa: E402
 from models import turbocharger as tc  # noqa: E402
 from exudyn_hydro import runup as RU  # noqa: E402
 from exudyn_hydro.rotor import LinearRunUp  # noqa: E402
@@ -102,8 +103,10 @@ def main():
                          "(RunUpSettings.accelerationPredictor=False)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
+    print(host_reference.line())
     res = run(a.level, a.max_mod, a.film_tol, a.end, a.steps_per_rev, a.rho,
               not a.no_predictor)
+    res["host_reference_us_after"] = host_reference.reference_us()
     print(f"turbocharger {a.level} (coarse), {a.steps_per_rev} steps per revolution, run-up "
           f"to {a.end} s, {'with' if res['predictor'] else 'without'} the acceleration "
           f"predictor: wall {res['wall_s']:.0f} s")
@@ -113,6 +116,7 @@ def main():
                   f"Jacobians, {v['film_solves']:.1f} film solves per step "
                   f"({v['film_iterations']:.0f} iterations), "
                   f"{v['film_solves_per_ms']:.0f} per ms simulated")
+    print(f"  {host_reference.line()} (after)")
     print(f"  compressor orbit (last 0.05 s): {res['compressor_orbit_ptp_m'][0]:.4e} x "
           f"{res['compressor_orbit_ptp_m'][1]:.4e} m peak to peak")
     if a.json:

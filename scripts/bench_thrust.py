@@ -258,8 +258,11 @@ def main():
     v = loads(n_phi, n_r, radial, a.case, a.tol)
     e = _err(v, ref)
     m_err = float(np.linalg.norm(v[1:] - ref[1:]) / np.linalg.norm(ref[1:]))
+    import host_reference
+    ref_before = host_reference.reference_us()
     t, it, tcpu = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case,
                               None if a.steady else a.step)
+    ref_after = host_reference.reference_us()
     nseg = bearing(n_phi, n_r, a.tol, radial, a.case).turbine.geometry.n_segments
     res = dict(
         case=a.case, grid=f"2 x {nseg * n_phi} x {n_r} ({radial})", tol=a.tol,
@@ -269,10 +272,14 @@ def main():
         reference=ref.tolist(), error_force=e[0], error_moment=e[1:].tolist(),
         moment_error_vs_extrapolated=m_err,
         exudyn_hydro=exudyn_hydro.__version__, numba=numba.__version__, numpy=np.__version__,
-        python=sys.version.split()[0], cpu=platform.processor() or platform.machine())
+        python=sys.version.split()[0], cpu=platform.processor() or platform.machine(),
+        host_reference_us=dict(before=ref_before, after=ref_after))
     print(f"double-acting thrust bearing ({a.case}), grid {res['grid']}, tol {a.tol:g}")
     print(f"  median time per warm-started solve (both films, {res['protocol']}): "
           f"{t * 1e6:.0f} us (CPU {tcpu * 1e6:.0f} us), {it:.1f} iterations (both films)")
+    print(f"  host reference (scripts/host_reference.py) before / after: min "
+          f"{ref_before[0]:.1f} / {ref_after[0]:.1f} us, median {ref_before[1]:.1f} / "
+          f"{ref_after[1]:.1f} us")
     print(f"  net force {v[0]:.2f} N, moments {v[1]:.5f} {v[2]:.5f} N m")
     print(f"  reference (Richardson): {ref[0]:.2f} N, {ref[1]:.5f} {ref[2]:.5f} N m; errors "
           f"F_z {100 * e[0]:.2f} %, M_x {100 * e[1]:.2f} %, M_y {100 * e[2]:.2f} %, "

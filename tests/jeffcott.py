@@ -23,8 +23,12 @@ def rotor(unbalance=0.0):
                          unbalances=(Unbalance(1, unbalance),) if unbalance else ())
 
 
-def film(grid=(32, 8)):
-    return eh.JournalFilm(GEO, LUB, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase")
+def film(grid=(32, 8), direct=True):
+    """A two-phase film; ``direct`` False: solved by the line sweeps and multigrid even
+    where direct Newton would serve (kernels/direct.py)."""
+    f = eh.JournalFilm(GEO, LUB, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase")
+    f.direct = direct
+    return f
 
 
 def station_offsets(ex, ey):
@@ -35,14 +39,14 @@ def station_offsets(ex, ey):
     return q0
 
 
-def build(q0, unbalance=0.0, grid=(32, 8)):
+def build(q0, unbalance=0.0, grid=(32, 8), direct=True):
     """(SC, mbs, rotor items, [bearing of station 0, of station 2]), assembled."""
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
     it = CreateRotor(mbs, rotor(unbalance), ConstantSpeed(OMEGA), gravity=[0, -9.81, 0],
                      initialCoordinates=q0)
     CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
-    bs = [CreateJournalBearing(mbs, it, s, film(grid), name=f"b{s}")["bearing"]
+    bs = [CreateJournalBearing(mbs, it, s, film(grid, direct), name=f"b{s}")["bearing"]
           for s in (0, 2)]
     mbs.Assemble()
     return SC, mbs, it, bs

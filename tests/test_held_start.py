@@ -114,10 +114,12 @@ def test_hold_before_a_solve_is_an_error():
 
 def _element_after_steps(steps=20, h=5e-5):
     """The Jeffcott rotor of tests/jeffcott.py (32x8 films) released 2 um right and 8 um
-    low, after ``steps`` time steps: the element of station 0 and the model's state."""
+    low, after ``steps`` time steps: the element of station 0 and the model's state. The
+    films take the iterative solver, whose held and predicted starts these tests are
+    about (direct Newton converges from either in about the same iterations)."""
     import jeffcott as J
     from exudyn_hydro.elements import RotorSimulationSettings, SolveRotor
-    SC, mbs, it, bs = J.build(J.station_offsets(2e-6, -8e-6))
+    SC, mbs, it, bs = J.build(J.station_offsets(2e-6, -8e-6), direct=False)
     assert SolveRotor(mbs, RotorSimulationSettings(steps * h, h, spectralRadius=0.6))
     return mbs, it["model"], bs[0].couplings[0], mbs.systemData.GetTime() + h
 

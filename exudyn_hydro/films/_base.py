@@ -6,6 +6,7 @@ import numpy as np
 from .. import constants as C
 from .._checks import check_open_unit
 from ..kernels import multigrid as MG
+from ..kernels import direct as DIRECT
 from ..kernels.film_solve import build_full_film_operator, third_difference
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
@@ -111,9 +112,11 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros((3, n1, n2)), np.zeros(6))
+                    np.zeros(shape), np.zeros(shape), np.zeros(DIRECT.workspace_shape(n1, n2)),
+                    np.zeros((3, n1, n2)), np.zeros(6))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
+        self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
         self._p_hold = np.empty(shape)
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
@@ -253,6 +256,18 @@ class FilmHistory:
         return int(order)
 
     @property
+    def direct(self):
+        """True if two-phase solves go by direct Newton (kernels/direct.py): films with at
+        most DIRECT_MAX_N2 cells in the open direction, unless switched off; False: the
+        line sweeps and multigrid of every other film."""
+        return self._mg[-3].shape[0] > 1
+
+    @direct.setter
+    def direct(self, on):
+        dw = self._dw if on else np.zeros((1, 1, 1, 1))
+        self._mg = self._mg[:-3] + (dw, self._p_prev, self._ext)
+
+    @property
     def tolerance(self):
         """Relative tolerance of the solve on the pressure update (-)."""
         return float(self._prm[11])
@@ -280,6 +295,14 @@ class FilmHistory:
             self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
         self._update_frozen_operator()
+        dw = self._dw
+        if dw.shape[0] > 1 and dw[0, -1, 0, 1] == 1.0:
+            # factors made in this step (at the accepted dt, so not by an abandoned
+            # attempt) start the next step's solves
+            if dw[0, -1, 0, 2] == self._prm[13]:
+                dw[1] = dw[0]
+            dw[0, -1, 0, 1] = 0.0
+            dw[1, -1, 0, 1] = 0.0
 
     def _update_frozen_operator(self):
         """Rebuild the frozen full-film operator from the accepted state when it is due."""
@@ -335,6 +358,7 @@ class FilmHistory:
         self._third = 0.0
         self._ext[1] = 0.0
         self._frozen = None
+        self._dw[...] = 0.0
         self.release_start()
 
     def get_state(self):
@@ -346,7 +370,9 @@ class FilmHistory:
                 "dt_before": self._dt_before, "dt_before2": self._dt_before2,
                 "third_difference": self._third,
                 "n_commits": self._n_commits,
-                "operator": self._operator_state()}
+                "operator": self._operator_state(),
+                # the direct solver's last factors start the next solve (a chord step)
+                "direct_factors": self._dw[1].copy() if self._dw.shape[0] > 1 else None}
 
     def _operator_state(self):
         """Copy of the frozen full-film operator (None if there is none): a resumed run
@@ -371,6 +397,10 @@ class FilmHistory:
         self._third = float(state.get("third_difference", 0.0))
         self._n_commits = int(state.get("n_commits", 0))
         self._ext_key = None
+        factors = state.get("direct_factors")
+        self._dw[...] = 0.0
+        if factors is not None and np.shape(factors) == self._dw.shape[1:]:
+            self._dw[1] = factors
         op = state.get("operator")
         self.release_start()
         self._ext[1] = 0.0

@@ -19,6 +19,7 @@ from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, r
 from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
+from .direct import solve_direct, DIRECT_MAX_ITER
 
 #: Iterations after which a two-phase solve that has not converged is restarted with half
 #: the relaxation (warm solves take 5-10, cold starts of large films a few hundred); the
@@ -252,7 +253,7 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
 @jit
 def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, p_prev, ext):
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext):
     """Warm start, solve and balance one film in place.
 
     The trial field starts from the accepted one, extrapolated in time from the last
@@ -268,7 +269,11 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     full-film solve restarts once (from the extrapolated field) with the plain
     (not over-) corrected multigrid: the result stays a function of the state alone.
 
-    m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base).
+    m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base); dw: the
+    direct solver's scratch (direct.workspace_shape; (1, 1, 1, 1) for films it does not
+    serve). Two-phase films with few cells across (dw sized for them) are solved by
+    direct Newton (direct.py) first; one that does not converge in DIRECT_MAX_ITER goes
+    on to the iterative solver, restarted from the accepted field.
     ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
     frozen at the last accepted state (build_full_film_operator) and serve as they are; a
     solve
@@ -305,7 +310,17 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     if model == MODEL_TWO_PHASE:
         omega = prm[9]
         total = 0.0
-        for attempt in range(TWO_PHASE_RETRIES + 1):
+        first_attempt = 0
+        if dw.shape[1] == 3 * n1 + 1:
+            update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
+            own_slope_field(c1, c2, a_st, h, hdot, inv_dt, Li[3])
+            lim = DIRECT_MAX_ITER if DIRECT_MAX_ITER < max_iter else max_iter
+            ok = solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
+                              h, hdot, F_acc, inv_dt, fixed, T, prm[3], prm[4], prm[5],
+                              prm[6], tol, lim, Li, Lj, R, dw, w2, stats)
+            total = stats[0]
+            first_attempt = TWO_PHASE_RETRIES + 1 if ok else 1
+        for attempt in range(first_attempt, TWO_PHASE_RETRIES + 1):
             if attempt > 0:
                 # restart from the accepted field itself: near contact the extrapolation
                 # can put the start where the iteration diverges whatever the relaxation

@@ -1,0 +1,337 @@
+"""Direct Newton solve of the two-phase balance (paper eq. (22)) for films with few cells across.
+
+The line sweeps and multigrid correction of film_solve.solve_smooth contract the error by
+~0.25 per iteration. On films with few cells in the open direction (n2 <= DIRECT_MAX_N2,
+the coarse grids of the run-ups) the Newton Jacobian of the whole field is cheap to
+solve exactly: ordered line by line along the periodic index i, it is block tridiagonal
+and periodic, with dense n2 x n2 diagonal blocks (the tridiagonal couplings along j
+fill in) and diagonal coupling blocks (the neighbours along i). One block elimination
+with the last block row as the border (the periodic closure) costs ~6 n2^3 per line.
+Newton then converges quadratically, except where cells cross the saturation kink of
+F(p), where the same limited update as the sweeps (reynolds._apply_update) applies.
+Measured on warm-started 24x6 solves along a whirl orbit (orbit step 0.1 / 0.03 rad),
+full Newton at every iteration: 3.6 / 2.3 iterations against 6.8 / 4.9 multigrid
+iterations, the same field to 2e-8 of its span; with the chord steps below 5.0 / 4.2
+(cheaper) iterations and 0.67 / 0.62 of the multigrid solve's time.
+
+Matrix entries are those of reynolds._newton_row in both directions (kg/s per Pa):
+Poiseuille conductances plus the upwinded Couette couplings c dF of the neighbours the
+flow comes from, and the cell's own slope dF K on the diagonal; supply cells are
+identity rows. A row whose diagonal would not be positive (a closing gap's storage
+slope) gets the sum of its couplings instead.
+"""
+from .._jit import jit
+from .reynolds import residual_field, pressure_span, _apply_update
+
+#: Films with at most this many cells in the open direction are solved by direct Newton.
+DIRECT_MAX_N2 = 8
+#: Newton iterations before a direct solve gives up (the caller then falls back to the
+#: iterative solver); warm solves take 2-5.
+DIRECT_MAX_ITER = 30
+#: An iteration reuses the factors of the last factored one (a chord step) when the last
+#: update fell below CHORD_RATE times the one before and no cell crossed the saturation
+#: kink in it; else it factors its own Jacobian. A solve starts with chord steps on the
+#: factors kept at the film's last commit (none before the first: workspace zero).
+CHORD_RATE = 0.1
+
+
+def workspace_shape(n1, n2):
+    """Shape of the direct solver's scratch for an (n1, n2) film ((1, 1, 1, 1): none):
+    [0] the factors of the solve in progress, [1] those the last commit kept."""
+    if n2 > DIRECT_MAX_N2 or n1 < 3:
+        return (1, 1, 1, 1)
+    return (2, 3 * n1 + 1, n2, n2 + 1)
+
+
+@jit
+def _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd):
+    """Newton Jacobian entries per cell: diagonal Dg, couplings to (i-1, j) Ld, (i+1, j)
+    Ud, (i, j-1) Sd, (i, j+1) Nd (kg/s per Pa)."""
+    n1, n2 = F.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                Dg[i, j] = 1.0
+                Ld[i, j] = 0.0
+                Ud[i, j] = 0.0
+                Sd[i, j] = 0.0
+                Nd[i, j] = 0.0
+                continue
+            c = c1[i, j]
+            lw = -g1[i, j] - (c * dF[im, j] if c > 0.0 else 0.0)
+            c = c1[ip, j]
+            le = -g1[ip, j] + (c * dF[ip, j] if c < 0.0 else 0.0)
+            ls = 0.0
+            ln = 0.0
+            if j > 0:
+                c = c2[i, j]
+                ls = -g2[i, j] - (c * dF[i, j - 1] if c > 0.0 else 0.0)
+            if j < n2 - 1:
+                c = c2[i, j + 1]
+                ln = -g2[i, j + 1] + (c * dF[i, j + 1] if c < 0.0 else 0.0)
+            dd = g1[i, j] + g1[ip, j] + g2[i, j] + g2[i, j + 1] + dF[i, j] * Ks[i, j]
+            # a closing gap can make the storage slope negative: keep the pivot positive
+            # (a filled cell next to degassed ones is not diagonally dominant, and must
+            # not be made so: that is no longer Newton's matrix)
+            Dg[i, j] = dd if dd > 0.0 else abs(lw) + abs(le) + abs(ls) + abs(ln) + 1e-30
+            Ld[i, j] = lw
+            Ud[i, j] = le
+            Sd[i, j] = ls
+            Nd[i, j] = ln
+
+
+@jit
+def _invert(W, n):
+    """W[:, :n] <- its inverse, in place (Gauss-Jordan without pivoting: the film
+    matrices' pivots stay positive)."""
+    for k in range(n):
+        inv = 1.0 / W[k, k]
+        W[k, k] = 1.0
+        for c in range(n):
+            W[k, c] *= inv
+        for r in range(n):
+            if r != k:
+                f = W[r, k]
+                W[r, k] = 0.0
+                for c in range(n):
+                    W[r, c] -= f * W[k, c]
+
+
+@jit
+def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
+    """x <- J^-1 r for the periodic block-tridiagonal J of _assemble (r, x: (n1, n2)).
+
+    Block rows i = 0 .. n1 - 2 are eliminated in order with x_i = y_i - C_i x_(i+1)
+    - E_i x_N (N = n1 - 1, the border line); back substitution gives x_i = a_i + B_i x_N;
+    block row N then yields x_N. dw[i] holds C_i, dw[n1 + i] E_i (later B_i), dw[2 n1]
+    the border system's inverse, dw[2 n1 + 1 + i] the inverse of line i's eliminated
+    diagonal block (kept with C and B for _resolve). wv (8, n2) scratch; x doubles as y
+    and a.
+    """
+    n1, n2 = r.shape
+    N = n1 - 1
+    W = dw[2 * n1]
+    t = wv[0]
+    u = wv[1]
+    # the couplings along i go with the factors (column n2 of the C and E blocks): the
+    # chord steps (_resolve) need them, and a checkpoint then holds everything
+    for i in range(n1):
+        for a in range(n2):
+            dw[i, a, n2] = Ld[i, a]
+            dw[n1 + i, a, n2] = Ud[i, a]
+    for i in range(N):
+        C = dw[i]
+        E = dw[n1 + i]
+        # M = tridiag(S, D, N) - diag(L_i) C_(i-1), inverted
+        for a in range(n2):
+            for b in range(n2):
+                W[a, b] = 0.0
+            W[a, a] = Dg[i, a]
+            if a > 0:
+                W[a, a - 1] = Sd[i, a]
+            if a < n2 - 1:
+                W[a, a + 1] = Nd[i, a]
+        if i > 0:
+            Cp = dw[i - 1]
+            for a in range(n2):
+                la = Ld[i, a]
+                for b in range(n2):
+                    W[a, b] -= la * Cp[a, b]
+        _invert(W, n2)
+        Mi = dw[2 * n1 + 1 + i]
+        for a in range(n2):
+            for b in range(n2):
+                Mi[a, b] = W[a, b]
+        # y_i = M^-1 (r_i - L_i y_(i-1))
+        for a in range(n2):
+            t[a] = r[i, a] - (Ld[i, a] * x[i - 1, a] if i > 0 else 0.0)
+        for a in range(n2):
+            s = 0.0
+            for b in range(n2):
+                s += W[a, b] * t[b]
+            x[i, a] = s
+        # C_i = M^-1 diag(U_i), none on the line before the border (its U couples to x_N)
+        last = i == N - 1
+        for a in range(n2):
+            for b in range(n2):
+                C[a, b] = 0.0 if last else W[a, b] * Ud[i, b]
+        # E_i = M^-1 (diag(L_0) at i = 0, else -diag(L_i) E_(i-1); + diag(U_i) before N)
+        for b in range(n2):
+            if i == 0:
+                for a in range(n2):
+                    u[a] = 0.0
+                u[b] = Ld[0, b]
+            else:
+                Ep = dw[n1 + i - 1]
+                for a in range(n2):
+                    u[a] = -Ld[i, a] * Ep[a, b]
+            if last:
+                u[b] += Ud[i, b]
+            for a in range(n2):
+                s = 0.0
+                for q in range(n2):
+                    s += W[a, q] * u[q]
+                E[a, b] = s
+    # back substitution: a_i (into x), B_i (into E_i): B_(N-1) = -E_(N-1),
+    # B_i = -C_i B_(i+1) - E_i, a_i = y_i - C_i a_(i+1)
+    EN = dw[n1 + N - 1]
+    for a in range(n2):
+        for b in range(n2):
+            EN[a, b] = -EN[a, b]
+    for i in range(N - 2, -1, -1):
+        C = dw[i]
+        E = dw[n1 + i]
+        Bn = dw[n1 + i + 1]
+        for a in range(n2):
+            s = x[i, a]
+            for q in range(n2):
+                s -= C[a, q] * x[i + 1, q]
+            t[a] = s
+        for a in range(n2):
+            x[i, a] = t[a]
+            for b in range(n2):
+                s = -E[a, b]
+                for q in range(n2):
+                    s -= C[a, q] * Bn[q, b]
+                u[b] = s
+            for b in range(n2):
+                E[a, b] = u[b]
+    # border line: (D_N + diag(L_N) B_(N-1) + diag(U_N) B_0) x_N = r_N - L_N a_(N-1) - U_N a_0
+    B0 = dw[n1]
+    Bl = dw[n1 + N - 1]
+    for a in range(n2):
+        for b in range(n2):
+            W[a, b] = Ld[N, a] * Bl[a, b] + Ud[N, a] * B0[a, b]
+        W[a, a] += Dg[N, a]
+        if a > 0:
+            W[a, a - 1] += Sd[N, a]
+        if a < n2 - 1:
+            W[a, a + 1] += Nd[N, a]
+    _invert(W, n2)
+    _border(r, W, dw, x, wv)
+    dw[3 * n1, 0, 0] = 1.0      # the factors are valid for _resolve
+
+
+@jit
+def _border(r, W, dw, x, wv):
+    """x_N from the border line (W: its inverse), then x_i = a_i + B_i x_N."""
+    n1, n2 = r.shape
+    N = n1 - 1
+    t = wv[0]
+    for a in range(n2):
+        t[a] = r[N, a] - dw[N, a, n2] * x[N - 1, a] - dw[n1 + N, a, n2] * x[0, a]
+    for a in range(n2):
+        s = 0.0
+        for b in range(n2):
+            s += W[a, b] * t[b]
+        x[N, a] = s
+    for i in range(N):
+        B = dw[n1 + i]
+        for a in range(n2):
+            s = x[i, a]
+            for q in range(n2):
+                s += B[a, q] * x[N, q]
+            x[i, a] = s
+
+
+@jit
+def _resolve(r, dw, x, wv):
+    """x <- J^-1 r with the factors of the last _solve_blocks (a chord step)."""
+    n1, n2 = r.shape
+    N = n1 - 1
+    t = wv[0]
+    for i in range(N):
+        Mi = dw[2 * n1 + 1 + i]
+        for a in range(n2):
+            t[a] = r[i, a] - (dw[i, a, n2] * x[i - 1, a] if i > 0 else 0.0)
+        for a in range(n2):
+            s = 0.0
+            for b in range(n2):
+                s += Mi[a, b] * t[b]
+            x[i, a] = s
+    for i in range(N - 2, -1, -1):
+        C = dw[i]
+        for a in range(n2):
+            s = x[i, a]
+            for q in range(n2):
+                s -= C[a, q] * x[i + 1, q]
+            t[a] = s
+        for a in range(n2):
+            x[i, a] = t[a]
+    _border(r, dw[2 * n1], dw, x, wv)
+
+
+@jit
+def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                 F_old, inv_dt, fixed, T, r0, alpha_b, p0, T0, tol, max_iter, Li, Lj, R,
+                 dw, w2, stats):
+    """Newton iterations with exact solves of the Jacobian until the largest pressure
+    update is below tol times the pressure span. F, dF must hold F(p), dF/dp and Li[3]
+    the cells' own slopes (reynolds.own_slope_field) on entry. Returns True if converged;
+    stats as in film_solve.solve_smooth (iterations, relative update, -, converged).
+
+    dw (workspace_shape): the solve starts with chord steps on the factors the last
+    commit kept (dw[1]; the solve's result then depends on the committed state alone,
+    not on the trial solves before it) and factors into dw[0], marking dw[0][3 n1, 0, 1]
+    and the step's 1/dt in dw[0][3 n1, 0, 2]: FilmHistory.commit keeps factors made at
+    the accepted step's dt (not those of an attempt the integrator abandoned)."""
+    Ks = Li[3]
+    Ld = Li[0]
+    Ud = Li[1]
+    Dg = Li[2]
+    Sd = Lj[0]
+    Nd = Lj[1]
+    x = Lj[2]
+    n1, n2 = p.shape
+    rel = 1.0
+    prev = 1e300
+    work = dw[0]
+    src = dw[1]
+    # the factors kept at the last commit (a nearby state) start the solve
+    chord = src[3 * n1, 0, 0] == 1.0
+    it = 0
+    while it < max_iter:
+        it += 1
+        residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                       F_old, inv_dt, fixed, R)
+        for i in range(n1):
+            for j in range(n2):
+                R[i, j] = -R[i, j]
+        if chord:
+            # the Jacobian of the last factored iterate still serves while the updates
+            # shrink fast (CHORD_RATE): the solve costs a few per cent of a factoring
+            _resolve(R, src, x, w2)
+        else:
+            _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd)
+            _solve_blocks(R, Ld, Ud, Dg, Sd, Nd, work, x, w2)
+            work[3 * n1, 0, 1] = 1.0
+            work[3 * n1, 0, 2] = inv_dt
+            src = work
+        big = 0.0
+        flips = 0
+        for i in range(n1):
+            for j in range(n2):
+                if fixed[i, j] < 0:
+                    filled = F[i, j] >= 1.0
+                    d = _apply_update(p, F, dF, i, j, x[i, j], True, T, r0, alpha_b, p0, T0)
+                    big = d if d > big else big
+                    if (F[i, j] >= 1.0) != filled:
+                        flips += 1
+        rel = big / pressure_span(p, 1.0)
+        if not rel == rel:
+            break
+        # a chord step ends the solve only if it contracted (then the error left is below
+        # its update); its first one in a solve has nothing to compare with
+        if rel < tol and (not chord or (it > 1 and rel < 0.5 * prev)):
+            break
+        # a cell that crossed the saturation kink changed its row of the Jacobian (its
+        # slope dF/dp): a chord step would treat it on its old branch
+        chord = rel < CHORD_RATE * prev and flips == 0
+        prev = rel
+    stats[0] = it
+    stats[1] = rel
+    stats[2] = 0.0
+    stats[3] = 1.0 if rel < tol else 0.0
+    return rel < tol

@@ -1,0 +1,135 @@
+"""Direct Newton for two-phase films with few cells across (kernels/direct.py).
+
+The block elimination is checked against a dense solve (numpy) of the same periodic
+block-tridiagonal matrix; the film solved by direct Newton against the same film solved
+by the line sweeps and multigrid (``film.direct = False``) and against a tight reference,
+along a whirl orbit (transient, history-dependent two-phase solves).
+"""
+import math
+
+import numpy as np
+import pytest
+
+import exudyn_hydro as eh
+from exudyn_hydro.kernels import direct as D
+
+
+def _periodic_block_matrix(Ld, Ud, Dg, Sd, Nd):
+    n1, n2 = Dg.shape
+    J = np.zeros((n1 * n2, n1 * n2))
+    for i in range(n1):
+        for j in range(n2):
+            k = i * n2 + j
+            J[k, k] += Dg[i, j]
+            J[k, ((i - 1) % n1) * n2 + j] += Ld[i, j]
+            J[k, ((i + 1) % n1) * n2 + j] += Ud[i, j]
+            if j > 0:
+                J[k, k - 1] += Sd[i, j]
+            if j < n2 - 1:
+                J[k, k + 1] += Nd[i, j]
+    return J
+
+
+@pytest.mark.parametrize("n1,n2", [(3, 1), (3, 2), (5, 3), (24, 6), (16, 8)])
+def test_block_elimination_solves_the_periodic_system(n1, n2):
+    rng = np.random.default_rng(n1 * 10 + n2)
+    Ld, Ud, Sd, Nd = (-rng.random((n1, n2)) for _ in range(4))
+    Sd[:, 0] = 0.0
+    Nd[:, -1] = 0.0
+    # an upwinded film row: not diagonally dominant everywhere
+    Dg = 0.8 * (np.abs(Ld) + np.abs(Ud) + np.abs(Sd) + np.abs(Nd)) + rng.random((n1, n2))
+    r = rng.standard_normal((n1, n2))
+    x = np.zeros((n1, n2))
+    dw = np.zeros(D.workspace_shape(n1, n2))[0]
+    D._solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, np.zeros((8, n2)))
+    J = _periodic_block_matrix(Ld, Ud, Dg, Sd, Nd)
+    xe = np.linalg.solve(J, r.ravel()).reshape(n1, n2)
+    assert np.abs(x - xe).max() < 1e-12 * np.abs(xe).max()
+    # the stored factors solve it again (the chord steps)
+    r2 = rng.standard_normal((n1, n2))
+    x2 = np.zeros((n1, n2))
+    D._resolve(r2, dw, x2, np.zeros((8, n2)))
+    xe2 = np.linalg.solve(J, r2.ravel()).reshape(n1, n2)
+    assert np.abs(x2 - xe2).max() < 1e-12 * np.abs(xe2).max()
+
+
+def test_workspace_only_for_narrow_films():
+    assert D.workspace_shape(64, 16) == (1, 1, 1, 1)
+    assert D.workspace_shape(24, D.DIRECT_MAX_N2)[:2] == (2, 3 * 24 + 1)
+
+
+def _film(n_circ=24, n_axial=6, tol=1e-7):
+    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
+    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
+                            z_start=-0.003, z_end=0.003)
+    f = eh.JournalFilm(geo, lub, n_circ=n_circ, n_axial=n_axial, cavitation="two-phase",
+                       supply=(groove,))
+    f.tolerance = tol
+    return f
+
+
+def _orbit(f, step, n=60):
+    """(loads per step, mean iterations) along a whirl orbit at eccentricity 0.5."""
+    kin = f.kinematics(omega_journal=2000.0)
+    e, whirl = 0.5 * 15e-6, 1000.0
+    dt = step / whirl
+    loads, its = [], []
+    for k in range(n):
+        a = whirl * k * dt
+        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
+        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+        out = f.solve_kin(kin, dt)
+        assert out[13] == 1.0
+        loads.append(out[0:2].copy())
+        its.append(out[10])
+        f.commit()
+    return np.array(loads), float(np.mean(its[10:]))
+
+
+@pytest.mark.parametrize("step", [1e-3, 0.1])
+def test_direct_newton_agrees_with_the_iterative_solver_in_fewer_iterations(step):
+    fd = _film()
+    assert fd.direct
+    fm = _film()
+    fm.direct = False
+    assert not fm.direct
+    ref = _film(tol=1e-11)
+    ref.direct = False
+    Ld, it_d = _orbit(fd, step)
+    Lm, it_m = _orbit(fm, step)
+    Lr, _ = _orbit(ref, step)
+    scale = np.abs(Lr).max()
+    # both to the tolerance's accuracy against the tight reference
+    assert np.abs(Ld - Lr).max() < 1e-6 * scale
+    assert np.abs(Lm - Lr).max() < 1e-6 * scale
+    if step > 0.01:
+        # Newton's quadratic convergence: measured 4.2-5.0 against 6.9 iterations
+        assert it_d < 0.8 * it_m, (it_d, it_m)
+
+
+def test_direct_newton_conserves_mass_on_the_orbit():
+    f = _film()
+    kin = f.kinematics(omega_journal=2000.0)
+    e, whirl, dt = 0.5 * 15e-6, 1000.0, 1e-4
+    for k in range(30):
+        a = whirl * k * dt
+        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
+        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+        f.solve_kin(kin, dt)
+        r = f.result()
+        inflow = abs(r.flow_supply).sum()
+        assert abs(r.balance_error) < 1e-6 * inflow
+        f.commit()
+
+
+def test_checkpoint_keeps_the_factors():
+    """A film restored from get_state solves the next step exactly as the original."""
+    a = _film()
+    _orbit(a, 0.05, n=15)
+    b = _film()
+    b.set_state(a.get_state())
+    kin = a.kinematics(ex=3e-6, ey=-5e-6, vx=1e-3, omega_journal=2000.0)
+    oa = a.solve_kin(kin, 5e-5).copy()
+    ob = b.solve_kin(kin, 5e-5).copy()
+    assert np.array_equal(oa, ob)
