@@ -13,6 +13,8 @@ import pytest
 import exudyn_hydro as eh
 from exudyn_hydro.kernels import direct as D
 
+from orbits import whirl_orbit
+
 
 def _periodic_block_matrix(Ld, Ud, Dg, Sd, Nd):
     n1, n2 = Dg.shape
@@ -70,21 +72,11 @@ def _film(n_circ=24, n_axial=6, tol=1e-7):
 
 
 def _orbit(f, step, n=60):
-    """(loads per step, mean iterations) along a whirl orbit at eccentricity 0.5."""
-    kin = f.kinematics(omega_journal=2000.0)
-    e, whirl = 0.5 * 15e-6, 1000.0
-    dt = step / whirl
-    loads, its = [], []
-    for k in range(n):
-        a = whirl * k * dt
-        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
-        out = f.solve_kin(kin, dt)
-        assert out[13] == 1.0
-        loads.append(out[0:2].copy())
-        its.append(out[10])
-        f.commit()
-    return np.array(loads), float(np.mean(its[10:]))
+    """(loads per step, mean iterations after the first ten) along the whirl orbit of
+    tests/orbits.py (eccentricity 0.5)."""
+    its, outs = whirl_orbit(f, step, n)
+    assert (outs[:, 13] == 1.0).all()
+    return outs[:, 0:2], float(its[10:].mean())
 
 
 @pytest.mark.parametrize("step", [1e-3, 0.1])

@@ -184,13 +184,8 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
         C = dw[i]
         E = dw[n1 + i]
         Bn = dw[n1 + i + 1]
+        _back_a(i, dw, x, t)
         for a in range(n2):
-            s = x[i, a]
-            for q in range(n2):
-                s -= C[a, q] * x[i + 1, q]
-            t[a] = s
-        for a in range(n2):
-            x[i, a] = t[a]
             for b in range(n2):
                 s = -E[a, b]
                 for q in range(n2):
@@ -212,6 +207,20 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     _invert(W, n2)
     _border(r, W, dw, x, wv)
     dw[3 * n1, 0, 0] = 1.0      # the factors are valid for _resolve
+
+
+@jit
+def _back_a(i, dw, x, t):
+    """x[i] <- a_i = y_i - C_i a_(i+1) (x[i] holds y_i, x[i + 1] a_(i+1); t scratch)."""
+    n2 = x.shape[1]
+    C = dw[i]
+    for a in range(n2):
+        s = x[i, a]
+        for q in range(n2):
+            s -= C[a, q] * x[i + 1, q]
+        t[a] = s
+    for a in range(n2):
+        x[i, a] = t[a]
 
 
 @jit
@@ -252,14 +261,7 @@ def _resolve(r, dw, x, wv):
                 s += Mi[a, b] * t[b]
             x[i, a] = s
     for i in range(N - 2, -1, -1):
-        C = dw[i]
-        for a in range(n2):
-            s = x[i, a]
-            for q in range(n2):
-                s -= C[a, q] * x[i + 1, q]
-            t[a] = s
-        for a in range(n2):
-            x[i, a] = t[a]
+        _back_a(i, dw, x, t)
     _border(r, dw[2 * n1], dw, x, wv)
 
 
