@@ -23,9 +23,9 @@ def rotor(unbalance=0.0):
                          unbalances=(Unbalance(1, unbalance),) if unbalance else ())
 
 
-def film(grid=(32, 8), direct=True):
-    """A two-phase film; ``direct`` False: solved by the line sweeps and multigrid even
-    where direct Newton would serve (kernels/direct.py)."""
+def film(grid=(32, 8), direct=False):
+    """A two-phase film; ``direct`` True: solved by direct Newton (kernels/direct.py)
+    instead of the line sweeps and multigrid."""
     f = eh.JournalFilm(GEO, LUB, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase")
     f.direct = direct
     return f
@@ -39,7 +39,7 @@ def station_offsets(ex, ey):
     return q0
 
 
-def build(q0, unbalance=0.0, grid=(32, 8), direct=True):
+def build(q0, unbalance=0.0, grid=(32, 8), direct=False):
     """(SC, mbs, rotor items, [bearing of station 0, of station 2]), assembled."""
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()

@@ -55,6 +55,17 @@ def test_block_elimination_solves_the_periodic_system(n1, n2):
     assert np.abs(x2 - xe2).max() < 1e-12 * np.abs(xe2).max()
 
 
+def test_direct_newton_is_opt_in_and_only_for_narrow_films():
+    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
+    f = eh.JournalFilm(geo, n_circ=24, n_axial=6)
+    assert not f.direct
+    f.direct = True
+    assert f.direct
+    wide = eh.JournalFilm(geo, n_circ=64, n_axial=16)
+    wide.direct = True
+    assert not wide.direct
+
+
 def test_workspace_only_for_narrow_films():
     assert D.workspace_shape(64, 16) == (1, 1, 1, 1)
     assert D.workspace_shape(24, D.DIRECT_MAX_N2)[:2] == (2, 3 * 24 + 1)
@@ -68,6 +79,7 @@ def _film(n_circ=24, n_axial=6, tol=1e-7):
     f = eh.JournalFilm(geo, lub, n_circ=n_circ, n_axial=n_axial, cavitation="two-phase",
                        supply=(groove,))
     f.tolerance = tol
+    f.direct = True
     return f
 
 

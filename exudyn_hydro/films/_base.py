@@ -21,6 +21,12 @@ FREEZE_MAX_AGE = 50
 #: and the cubic takes half-Sommerfeld solves from 1.3 / - / 3.0 / 4.6 / 7.8 iterations
 #: (quadratic) to 2.1 / - / 2.1 / 3.0 / 6.9.
 CUBIC_GATE = 3.0
+#: Default of ``FilmHistory.direct``: off. Direct Newton (kernels/direct.py) solves a
+#: 24x6 two-phase film along a whirl orbit in 0.62-0.76 of the multigrid's time, but the
+#: coarse V2 turbocharger run-up to 0.6 s took 234 s with it against 177 s without (run
+#: side by side; in the whirl 7.15 against 6.72 force calls, 2.25 against 1.87 Jacobians
+#: and 109 against 94 film solves per step); why is not known yet.
+DIRECT_DEFAULT = False
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
 _QUADRATIC_MODELS = frozenset((C.Cavitation.TWO_PHASE, C.Cavitation.REYNOLDS,
                                C.Cavitation.JFO))
@@ -117,6 +123,7 @@ class FilmHistory:
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
+        self.direct = DIRECT_DEFAULT
         self._p_hold = np.empty(shape)
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
@@ -257,9 +264,10 @@ class FilmHistory:
 
     @property
     def direct(self):
-        """True if two-phase solves go by direct Newton (kernels/direct.py): films with at
-        most DIRECT_MAX_N2 cells in the open direction, unless switched off; False: the
-        line sweeps and multigrid of every other film."""
+        """True if two-phase solves go by direct Newton (kernels/direct.py; films with at
+        most DIRECT_MAX_N2 cells in the open direction, off by default: DIRECT_DEFAULT);
+        False: the line sweeps and multigrid. Set it before the first solve or after a
+        commit."""
         return self._mg[-3].shape[0] > 1
 
     @direct.setter

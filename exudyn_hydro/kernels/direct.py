@@ -9,6 +9,7 @@ fill in) and diagonal coupling blocks (the neighbours along i). One block elimin
 with the last block row as the border (the periodic closure) costs ~6 n2^3 per line.
 Newton then converges quadratically, except where cells cross the saturation kink of
 F(p), where the same limited update as the sweeps (reynolds._apply_update) applies.
+Opt-in per film (FilmHistory.direct; films._base.DIRECT_DEFAULT says why it is off).
 Measured on warm-started 24x6 solves along a whirl orbit (orbit step 0.1 / 0.03 rad),
 full Newton at every iteration: 3.6 / 2.3 iterations against 6.8 / 4.9 multigrid
 iterations, the same field to 2e-8 of its span; with the chord steps below 5.0 / 4.2
