@@ -379,7 +379,7 @@ class FilmHistory:
                 "third_difference": self._third,
                 "n_commits": self._n_commits,
                 "operator": self._operator_state(),
-                # the direct solver's last factors start the next solve (a chord step)
+                # the factors the last commit kept start the next solves (direct.py)
                 "direct_factors": self._dw[1].copy() if self._dw.shape[0] > 1 else None}
 
     def _operator_state(self):

@@ -271,9 +271,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base); dw: the
     direct solver's scratch (direct.workspace_shape; (1, 1, 1, 1) for films it does not
-    serve, or when FilmHistory.direct is off, the default). Two-phase films with few cells
-    across and dw sized for them are solved by direct Newton (direct.py) first; one that does not converge in DIRECT_MAX_ITER goes
-    on to the iterative solver, restarted from the accepted field.
+    serve, or when FilmHistory.direct is off, the default). Two-phase films with few
+    cells across and dw sized for them are solved by direct Newton (direct.py) first; one
+    that does not converge in DIRECT_MAX_ITER goes on to the iterative solver, restarted
+    from the accepted field.
     ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
     frozen at the last accepted state (build_full_film_operator) and serve as they are; a
     solve
