@@ -10,7 +10,7 @@ the films' tolerance. A benchmark, not a test:
 
     python scripts/bench_runup_newton.py [--level V1] [--max-mod 3] [--film-tol 1e-7]
                                          [--end 0.8] [--steps-per-rev 50] [--rho 0.6]
-                                         [--no-predictor] [--json out.json]
+                                         [--no-predictor] [--direct] [--json out.json]
 """
 import argparse
 import json
@@ -33,7 +33,8 @@ from exudyn_hydro.elements import AddStepFunction  # noqa: E402
 WINDOWS = ((0.05, 0.3), (0.5, 0.8))
 
 
-def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None, predictor=True):
+def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None, predictor=True,
+        direct=False):
     """Counters per step in WINDOWS (clipped to ``end``), wall time (s), end amplitudes."""
     if max_mod is not None:
         orig = RU.RotorSimulationSettings
@@ -44,11 +45,12 @@ def run(level, max_mod, film_tol, end, steps_per_rev=50, rho=None, predictor=Tru
         RU.RotorSimulationSettings = settings
     step = 2 * math.pi / tc.OMEGA_MAX / steps_per_rev   # 50: as models.turbocharger.compute
     m = tc.build(level, LinearRunUp(0.1 * tc.OMEGA_MAX, tc.OMEGA_MAX, 2.0), True)
-    if film_tol is not None:
-        for b in m["bearings"].values():
-            for c in b["bearing"].couplings:
-                for f in c.films():
+    for b in m["bearings"].values():
+        for c in b["bearing"].couplings:
+            for f in c.films():
+                if film_tol is not None:
                     f.tolerance = film_tol
+                f.direct = direct
     s = RU.RunUpSettings(stepSize=step, outputPeriod=2 * step, progress=False,
                          resultPath=os.path.join(tempfile.mkdtemp(), "newton"),
                          staticGuess=0.5, endTime=end, accelerationPredictor=predictor,
@@ -101,11 +103,13 @@ def main():
     ap.add_argument("--no-predictor", action="store_true",
                     help="Newton from Exudyn's zero-acceleration prediction "
                          "(RunUpSettings.accelerationPredictor=False)")
+    ap.add_argument("--direct", action="store_true",
+                    help="two-phase films by direct Newton (film.direct = True)")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     print(host_reference.line())
     res = run(a.level, a.max_mod, a.film_tol, a.end, a.steps_per_rev, a.rho,
-              not a.no_predictor)
+              not a.no_predictor, a.direct)
     res["host_reference_us_after"] = host_reference.reference_us()
     print(f"turbocharger {a.level} (coarse), {a.steps_per_rev} steps per revolution, run-up "
           f"to {a.end} s, {'with' if res['predictor'] else 'without'} the acceleration "
