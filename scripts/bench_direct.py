@@ -21,17 +21,13 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 import host_reference  # noqa: E402
-import exudyn_hydro as eh  # noqa: E402
+from bench_films import case  # noqa: E402
 from exudyn_hydro.kernels.direct import DIRECT_MAX_N2  # noqa: E402
 
 
 def film(grid, direct, tol=1e-7):
-    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
-    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
-                            z_start=-0.003, z_end=0.003)
-    f = eh.JournalFilm(geo, lub, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase",
-                       supply=(groove,))
+    """bench_films.py's two-phase bearing on ``grid``, solved by direct Newton or not."""
+    f = case("two-phase", *grid)
     f.tolerance = tol
     f.direct = direct
     return f

@@ -303,14 +303,7 @@ class FilmHistory:
             self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
         self._update_frozen_operator()
-        dw = self._dw
-        if dw.shape[0] > 1 and dw[0, -1, 0, 1] == 1.0:
-            # factors made in this step (at the accepted dt, so not by an abandoned
-            # attempt) start the next step's solves
-            if dw[0, -1, 0, 2] == self._prm[13]:
-                dw[1] = dw[0]
-            dw[0, -1, 0, 1] = 0.0
-            dw[1, -1, 0, 1] = 0.0
+        DIRECT.keep_factors(self._dw, self._prm[13])
 
     def _update_frozen_operator(self):
         """Rebuild the frozen full-film operator from the accepted state when it is due."""

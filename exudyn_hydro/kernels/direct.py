@@ -34,6 +34,10 @@ DIRECT_MAX_ITER = 30
 #: kink in it; else it factors its own Jacobian. A solve starts with chord steps on the
 #: factors kept at the film's last commit (none before the first: workspace zero).
 CHORD_RATE = 0.1
+#: Bookkeeping cells in the last block of each half of the workspace, [3 n1, 0, k]:
+#: the factors are valid; factored since the last commit (working half); the 1/dt (1/s)
+#: of that factoring.
+VALID, FACTORED, INV_DT = 0, 1, 2
 
 
 def workspace_shape(n1, n2):
@@ -207,7 +211,7 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             W[a, a + 1] += Nd[N, a]
     _invert(W, n2)
     _border(r, W, dw, x, wv)
-    dw[3 * n1, 0, 0] = 1.0      # the factors are valid for _resolve
+    dw[3 * n1, 0, VALID] = 1.0
 
 
 @jit
@@ -277,9 +281,9 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
 
     dw (workspace_shape): the solve starts with chord steps on the factors the last
     commit kept (dw[1]; the solve's result then depends on the committed state alone,
-    not on the trial solves before it) and factors into dw[0], marking dw[0][3 n1, 0, 1]
-    and the step's 1/dt in dw[0][3 n1, 0, 2]: FilmHistory.commit keeps factors made at
-    the accepted step's dt (not those of an attempt the integrator abandoned)."""
+    not on the trial solves before it) and factors into dw[0], marking FACTORED and the
+    step's 1/dt (INV_DT): keep_factors, at commit, keeps factors made at the accepted
+    step's dt (not those of an attempt the integrator abandoned)."""
     Ks = Li[3]
     Ld = Li[0]
     Ud = Li[1]
@@ -293,7 +297,7 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     work = dw[0]
     src = dw[1]
     # the factors kept at the last commit (a nearby state) start the solve
-    chord = src[3 * n1, 0, 0] == 1.0
+    chord = src[3 * n1, 0, VALID] == 1.0
     it = 0
     while it < max_iter:
         it += 1
@@ -309,8 +313,8 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         else:
             _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd)
             _solve_blocks(R, Ld, Ud, Dg, Sd, Nd, work, x, w2)
-            work[3 * n1, 0, 1] = 1.0
-            work[3 * n1, 0, 2] = inv_dt
+            work[3 * n1, 0, FACTORED] = 1.0
+            work[3 * n1, 0, INV_DT] = inv_dt
             src = work
         big = 0.0
         flips = 0
@@ -338,3 +342,16 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     stats[2] = 0.0
     stats[3] = 1.0 if rel < tol else 0.0
     return rel < tol
+
+
+def keep_factors(dw, inv_dt):
+    """At a commit (Python, FilmHistory.commit): factors made since the last commit at the
+    accepted step's 1/dt ``inv_dt`` (1/s) start the next step's solves; clears the mark."""
+    if dw.ndim != 4 or dw.shape[0] < 2:
+        return
+    work = dw[0, -1, 0]
+    if work[FACTORED] == 1.0:
+        if work[INV_DT] == inv_dt:
+            dw[1] = dw[0]
+        dw[0, -1, 0, FACTORED] = 0.0
+        dw[1, -1, 0, FACTORED] = 0.0
