@@ -23,6 +23,7 @@ def film(freeze, model="half-sommerfeld", n=(64, 16)):
     f = eh.JournalFilm(GEO, LUB, n_circ=n[0], n_axial=n[1], cavitation=model,
                        supply=(groove,), tol=TOL)
     f.freeze = freeze
+    f.separable = False     # the frozen operator serves the line-multigrid solver
     return f
 
 

@@ -32,6 +32,7 @@ def film(model):
 def settled(model):
     """A film with a few committed steps and the kinematics of the next trial."""
     f = film(model)
+    f.separable = False     # the iterative solvers (CG solves a separable film at once)
     kin = f.kinematics(omega_journal=2000.0)
     kin[0], kin[1], kin[4] = 0.5 * C, 0.1 * C, 1e-3
     for _ in range(4):

@@ -66,6 +66,7 @@ def test_trial_solves_do_not_leak_into_history(model):
 
 def test_warm_start_saves_iterations():
     f = film("half-sommerfeld")
+    f.separable = False     # line relaxation (CG solves this separable film at once)
     cold = f.solve(ex=6e-6, omega_journal=1500.0)
     f.commit()
     warm = f.solve(ex=6.01e-6, omega_journal=1500.0)

@@ -62,13 +62,22 @@ def test_closing_gap_is_contact_not_error(model):
 def test_non_convergence_raises_with_residual():
     g = eh.JournalGeometry(radius=0.01, length=0.01, clearance=1e-5)
     f = eh.JournalFilm(g, LUB, n_circ=32, n_axial=8, cavitation="half-sommerfeld", max_iter=2)
+    f.separable = False
     with pytest.raises(eh.FilmConvergenceError, match="residual") as e:
         f.solve(ex=5e-6, omega_journal=500.0)
     assert e.value.iterations == 2 and np.isfinite(e.value.residual)
     f = eh.JournalFilm(g, LUB, n_circ=32, n_axial=8, cavitation="half-sommerfeld", max_iter=2,
                        on_fail="flag")
+    f.separable = False
     r = f.solve(ex=5e-6, omega_journal=500.0)
     assert not r.converged and np.all(np.isfinite(r.force))
+    # conjugate gradients that do not converge hand over to the multigrid solver, which
+    # has max_iter of its own: a tilted film (not separable) in one iteration of each
+    f = eh.JournalFilm(g, LUB, n_circ=32, n_axial=8, cavitation="half-sommerfeld", max_iter=1)
+    assert f.separable
+    with pytest.raises(eh.FilmConvergenceError, match="residual") as e:
+        f.solve(ex=5e-6, phi_x=5e-4, omega_journal=500.0)
+    assert e.value.iterations == 2 and np.isfinite(e.value.residual)
 
 
 @pytest.mark.parametrize("where", [(0, 0), (5, 3)])

@@ -57,6 +57,7 @@ def _orbit_iterations(extrapolate, step, n=40):
                             z_start=-0.003, z_end=0.003)
     f = eh.JournalFilm(geo, lub, n_circ=48, n_axial=12, cavitation="half-sommerfeld",
                        supply=(groove,))
+    f.separable = False     # the iterative solver (CG solves this separable film at once)
     f.tolerance = 1e-7
     f.extrapolate = extrapolate
     its, outs = whirl_orbit(f, step, n)

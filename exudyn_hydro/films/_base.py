@@ -7,6 +7,7 @@ from .. import constants as C
 from .._checks import check_open_unit
 from ..kernels import multigrid as MG
 from ..kernels import direct as DIRECT
+from ..kernels import separable as SEP
 from ..kernels.film_solve import build_full_film_operator, third_difference
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
@@ -27,6 +28,10 @@ CUBIC_GATE = 3.0
 #: side by side; in the whirl 7.15 against 6.72 force calls, 2.25 against 1.87 Jacobians
 #: and 109 against 94 film solves per step); why is not known yet.
 DIRECT_DEFAULT = False
+#: Default of ``FilmHistory.separable``: full-film solves (half-Sommerfeld, full Sommerfeld)
+#: by conjugate gradients with the separable preconditioner of kernels/separable.py on the
+#: films it serves, instead of the line sweeps and multigrid.
+SEPARABLE_DEFAULT = True
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
 _QUADRATIC_MODELS = frozenset((C.Cavitation.TWO_PHASE, C.Cavitation.REYNOLDS,
                                C.Cavitation.JFO))
@@ -118,12 +123,15 @@ class FilmHistory:
         self._mg = (plan["m1"], plan["m2"], plan["off"], plan["first"], plan["ratio"],
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
-                    np.zeros(shape), np.zeros(shape), np.zeros(DIRECT.workspace_shape(n1, n2)),
-                    np.zeros((3, n1, n2)), np.zeros(6))
+                    np.zeros(shape), np.zeros(shape)) + SEP.dummy() + (
+                    np.zeros(DIRECT.workspace_shape(n1, n2)), np.zeros((3, n1, n2)),
+                    np.zeros(6))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
         self.direct = DIRECT_DEFAULT
+        self._sep = None        # the separable solver's arrays for this film (or None)
+        self._separable = SEPARABLE_DEFAULT
         self._p_hold = np.empty(shape)
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
@@ -276,6 +284,42 @@ class FilmHistory:
         self._mg = self._mg[:-3] + (dw, self._p_prev, self._ext)
 
     @property
+    def separable(self):
+        """True if full-film solves go by conjugate gradients with the separable
+        preconditioner (kernels/separable.py; SEPARABLE_DEFAULT), on films it serves: a
+        full-film model with at most separable.MAX_CAPACITANCE supply cells outside held
+        rows and columns. False: the line sweeps and multigrid."""
+        return self._mg[13].shape[0] > 1
+
+    @separable.setter
+    def separable(self, on):
+        self._separable = bool(on)
+        self._use_separable()
+
+    def _use_separable(self):
+        arrays = self._sep if (self._separable and self._sep is not None) else SEP.dummy()
+        self._mg = self._mg[:13] + tuple(arrays) + self._mg[18:]
+        if self.separable:
+            self._ext[1] = 0.0      # no frozen multigrid operator while it serves
+            self._frozen = None
+
+    def _plan_separable(self):
+        """Plan the separable solver from the grid's reference conductances (at set-up and
+        when the temperature changes)."""
+        self._sep = None
+        if self.model in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
+            g1, g2 = self._reference_conductances()
+            plan = SEP.plan(g1, g2, self._fixed)
+            if plan is not None:
+                n1, n2 = self._fixed.shape
+                self._sep = plan + SEP.allocate(n1, n2, plan[1])
+        self._use_separable()
+
+    def _reference_conductances(self):
+        """(g1, g2) face conductances (kg/(s Pa)) of a reference state (subclasses)."""
+        raise NotImplementedError
+
+    @property
     def tolerance(self):
         """Relative tolerance of the solve on the pressure update (-)."""
         return float(self._prm[11])
@@ -309,7 +353,7 @@ class FilmHistory:
         """Rebuild the frozen full-film operator from the accepted state when it is due."""
         if self.model not in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
             return
-        if not self.freeze:
+        if not self.freeze or self.separable:
             self._ext[1] = 0.0
             self._frozen = None
             return

@@ -17,7 +17,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import journal_film as K
 from ..kernels.journal_film import journal_step
-from ..kernels.journal_gap import face_fluidity
+from ..kernels.journal_gap import face_fluidity, journal_coefficients
 from .supply import FeedHole, AxialGroove, CircumferentialGroove
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_positive as _positive
@@ -279,9 +279,22 @@ class JournalFilm(FilmHistory):
         self._eta[:] = self.lubricant.viscosity(self._T)
         face_fluidity(self._eta, self._fl1, self._fl2)
         self._prm[0] = self.lubricant.density(float(self._T.mean()))
-        lo_open, hi_open = self._open
         # the edge conductances are switched off for sealed edges through eta -> inf would be
         # fragile; instead the kernel's edge faces are zeroed after assembly (see _solve)
+        self._plan_separable()
+
+    def _reference_conductances(self):
+        """Face conductances (kg/(s Pa)) of the centred, aligned journal at rest, sealed
+        edges zero: the grid's factors for the separable solver."""
+        journal_coefficients(np.zeros(11), self._geo, self._prm[0], self._fl1, self._fl2,
+                             self._g1, self._c1, self._g2, self._c2, self._a, self._h,
+                             self._hdot)
+        g1, g2 = self._g1.copy(), self._g2.copy()
+        if not self._open[0]:
+            g2[:, 0] = 0.0
+        if not self._open[1]:
+            g2[:, -1] = 0.0
+        return g1, g2
 
     # ------------------------------------------------------------------ solve / commit
     def kinematics(self, ex=0.0, ey=0.0, phi_x=0.0, phi_y=0.0, vx=0.0, vy=0.0, wx=0.0, wy=0.0,

@@ -31,7 +31,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step
-from ..kernels.thrust_gap import COEF_ROWS
+from ..kernels.thrust_gap import COEF_ROWS, thrust_coefficients
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
 
@@ -543,6 +543,23 @@ class ThrustFilm(FilmHistory):
         self._T[:] = T
         self._eta[:] = self.lubricant.viscosity(self._T)
         self._prm[0] = self.lubricant.density(float(self._T.mean()))
+        self._plan_separable()
+
+    def _reference_conductances(self):
+        """Face conductances (kg/(s Pa)) of the untilted runner at its nominal clearance,
+        at rest, sealed edges zero: the grid's factors for the separable solver."""
+        p = self._prm
+        thrust_coefficients(self.kinematics(), p[0], p[17], p[16] != 0.0, self.dphi, self.r,
+                            self.r_faces, self._redge, self._qa, self._nqa, self._qb,
+                            self._nqb, self._qc, self._nqc, self._fmode, self._gmul2,
+                            self._eta, self._g1, self._c1, self._g2, self._c2, self._a,
+                            self._h, self._hdot, self._cscr)
+        g1, g2 = self._g1.copy(), self._g2.copy()
+        if p[18] == 0.0:
+            g2[:, 0] = 0.0
+        if p[19] == 0.0:
+            g2[:, -1] = 0.0
+        return g1, g2
 
     def kinematics(self, z=None, tilt_x=0.0, tilt_y=0.0, vz=0.0, wx=0.0, wy=0.0,
                    omega_runner=0.0, omega_carrier=0.0):

@@ -20,6 +20,7 @@ from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
 from .direct import solve_direct, DIRECT_MAX_ITER
+from . import separable as SEP
 
 #: Iterations after which a two-phase solve that has not converged is restarted with half
 #: the relaxation (warm solves take 5-10, cold starts of large films a few hundred); the
@@ -253,7 +254,8 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
 @jit
 def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext):
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, sb, sc, sw, sv, sch,
+               dw, p_prev, ext):
     """Warm start, solve and balance one film in place.
 
     The trial field starts from the accepted one, extrapolated in time from the last
@@ -275,6 +277,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     cells across and dw sized for them are solved by direct Newton (direct.py) first; one
     that does not converge in DIRECT_MAX_ITER goes on to the iterative solver, restarted
     from the accepted field.
+    sb, sc, sw, sv, sch: the separable conjugate-gradient solver's plan and scratch
+    (separable.py; sb of shape (1, 1): the film is not served). Full-film solves of films it
+    serves go by it first; one that does not converge in separable.MAX_ITER goes on to the
+    line-multigrid solver, restarted from the warm start.
     ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
     frozen at the last accepted state (build_full_film_operator) and serve as they are; a
     solve
@@ -354,13 +360,26 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                               prm[10], prm[8], tol, max_iter, T, w1, w2, stats, Li, Si,
                               Lj, m1, m2, off, first, ratio, A, wl, wm, R)
     else:
+        done = False
+        used = 0.0
+        if sb.shape[0] > 1:
+            linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                          F_acc, inv_dt, fixed, bsrc)
+            if SEP.factor(g1, g2, fixed, sb, sc, sw, sv, sch):
+                lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
+                done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, lim, stats)
+                used = stats[0]
+            if not done:
+                _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor,
+                            T, prm)
         # attempts: the frozen operator (if any, with at most FROZEN_MAX_ITER iterations),
         # then one built for this state, then that with the plain (not over-) correction:
         # the over-corrected multigrid diverges on some semi-coarsened grids (an odd radial
         # count); each restarts from the same warm start
         frozen = ext[1] != 0.0 and _frozen_fits(g1, g2, fixed, Li, Lj)
-        used = 0.0
         for attempt in range(3):
+            if done:
+                break
             if attempt == 0 and not frozen:
                 continue
             if attempt > 0:

@@ -39,7 +39,8 @@ OUT_SIZE = 18
 @jit
 def journal_step(kin, geo, prm, eta, fl1, fl2, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                  g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, out,
-                 open_lo, open_hi, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext):
+                 open_lo, open_hi, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc,
+                 sb, sc, sw, sv, sch, dw, p_prev, ext):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
     eta: cell viscosity (Pa s); fl1, fl2: its face fluidities (journal_gap.face_fluidity).
@@ -53,7 +54,8 @@ def journal_step(kin, geo, prm, eta, fl1, fl2, T, p, F, dF, p_acc, F_acc, fixed,
     flows = w1[0, :5]
     solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext)
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, sb, sc, sw, sv, sch,
+               dw, p_prev, ext)
     model = int(prm[7])
     journal_loads(p, F, h, eta, kin, geo, prm[1], prm[2], model == MODEL_HALF_SOMMERFELD, out)
     out[OUT_FLOW_LO] = flows[0]

@@ -45,7 +45,8 @@ OUT_SIZE = 17
 def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc, nqc, fmode,
                 gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi, g1, c1,
                 g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, out, m1, m2, off,
-                first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext, cscr):
+                first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, sb, sc, sw, sv, sch, dw, p_prev, ext,
+                cscr):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
     dphi, dpc (n1,): cell angles and angles between the centres of each cell's two
@@ -65,7 +66,8 @@ def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc
     solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
                pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out,
                flows,
-               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, dw, p_prev, ext)
+               m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, sb, sc, sw, sv, sch,
+               dw, p_prev, ext)
     model = int(prm[7])
     scale = prm[21]
     thrust_loads(p, F, h, eta, kin, rc, wp, wt, cs, dphi, dpc, prm[1], prm[2],

@@ -1,0 +1,522 @@
+"""Full-film Reynolds balance by conjugate gradients with a separable preconditioner.
+
+The full-film balance A p = b (Poiseuille conductances g1 across the faces along the
+periodic index i, g2 across those along j; reynolds.linear_source) is symmetric positive
+definite on the free cells. Where the gap varies along i only (an aligned journal, an
+untilted thrust runner) and the viscosity is uniform, the conductances factor as
+g1[i, j] = G1[i] a[j] and g2[i, j] = Gz[i] b[j], with a, b fixed by the grid, and
+
+    M = T1 (x) diag(a) + diag(Gz) (x) Lb
+
+(T1 the periodic tridiagonal matrix of G1 along i, Lb the tridiagonal matrix of b along
+j). The generalised eigenvectors of Lb v = lambda diag(a) v decouple M into one periodic
+tridiagonal system per mode, T1 + lambda_k diag(Gz): M^-1 costs two dense n2 x n2
+transforms per line and n2 tridiagonal solves. Supply cells are held (zero correction):
+columns j fixed at every i (a circumferential groove) and rows i fixed at every free j
+(a full-length axial groove) are left out of the modes exactly; the remaining supply
+cells (feed holes, partial grooves) enter by the capacitance matrix
+C = E^T M^-1 E of those cells, so that the preconditioner is the exact inverse of M
+restricted to the free cells. A tilt or a viscosity that varies across the film makes
+A differ from M; conjugate gradients then take a few more iterations, each one
+operator product and one preconditioner application.
+
+``plan`` (Python, at film set-up) fits a and b to reference conductances of the grid and
+finds the modes and capacitance cells; ``factor`` builds the per-solve part (G1, Gz from
+the actual conductances, the mode factors, the capacitance matrix); ``solve`` iterates.
+Units: conductances kg/(s Pa), pressures Pa, residuals kg/s.
+
+Array layout (allocated by ``allocate``; kernels allocate nothing):
+basis (2 n2 + 3, n2 + 1): [0:n2, 0:nm] the modes V[j, k] (zero rows at fixed columns);
+    [n2, k] lambda_k; [n2, n2] nm; [n2 + 1, j] a[j]; [n2 + 2, j] b[j] (faces 0 .. n2);
+    [n2 + 3 + k, j] the transpose V[j, k] (so that both transforms run along contiguous
+    rows as vector updates, not as reductions, which without fastmath are latency-bound).
+cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacitance
+    cell c, m its row's index among the nd distinct rows; [1 + ns + m, 0] that row's i;
+    [1 + ns + nd + i, 0] 1 if row i is held at every free j.
+work (9 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vector of
+    the mode systems ([i, k]); [3] residual, [4] preconditioned residual, [5] search
+    direction, [6] operator product, [7] mode-space scratch, [8, m, k] capacitance
+    weights; [9 + m] the mode systems' inverse columns at distinct row m.
+vec (8, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
+    scalars (two rows), capacitance values and weights, one n2 scratch row.
+chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
+"""
+import numpy as np
+
+from .._jit import jit
+from .reynolds import pressure_span
+
+#: Largest number of capacitance cells (supply cells outside held rows and columns) for
+#: which the solver is offered: the per-solve capacitance matrix costs ~ns^2 n2 + ns^3/6.
+MAX_CAPACITANCE = 96
+#: Conjugate-gradient iterations before a solve gives up (the caller then falls back to
+#: the line-multigrid solver); warm-started solves take 1-4.
+MAX_ITER = 40
+#: The recursively updated residual is replaced by the true one every so many iterations
+#: (round-off drift at tight tolerances).
+TRUE_RESIDUAL_EVERY = 10
+
+
+def plan(g1_ref, g2_ref, fixed):
+    """Basis and capacitance cells of a film (Python, once per film and temperature).
+
+    g1_ref (n1, n2), g2_ref (n1, n2 + 1): conductances (kg/(s Pa)) of a reference state of
+    the grid (sealed edges zero), from which the grid factors a[j], b[j] are fitted;
+    fixed (n1, n2): supply feature per cell, -1 free. Returns (basis, cells) or None when
+    the solver is not offered (too many capacitance cells, no free cell, a degenerate
+    reference).
+    """
+    n1, n2 = fixed.shape
+    held = fixed >= 0
+    col_held = held.all(axis=0)
+    free_cols = np.flatnonzero(~col_held)
+    if free_cols.size == 0 or n1 < 3:
+        return None
+    row_held = held[:, free_cols].all(axis=1)
+    if row_held.all():
+        return None
+    cap = held & ~col_held[None, :] & ~row_held[:, None]
+    ci, cj = np.nonzero(cap)
+    if ci.size > MAX_CAPACITANCE:
+        return None
+    a = g1_ref.mean(axis=0)
+    b = g2_ref.mean(axis=0)
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or a[free_cols].min() <= 0:
+        return None
+    scale_a = a[free_cols].mean()
+    inner = b[1:n2][b[1:n2] > 0]
+    if inner.size == 0:
+        return None
+    scale_b = inner.mean()
+    a = a / scale_a
+    b = b / scale_b
+    a[col_held] = 0.0            # held columns take no part in the fits and modes
+    side = np.concatenate([[True], col_held, [True]])
+    b[side[:-1] & side[1:]] = 0.0     # faces with no free cell on either side
+    nm = free_cols.size
+    # the axial operator on the free columns: a held column is a Dirichlet neighbour
+    L = np.zeros((nm, nm))
+    for q, j in enumerate(free_cols):
+        L[q, q] = b[j] + b[j + 1]
+        if q + 1 < nm and free_cols[q + 1] == j + 1:
+            L[q, q + 1] = L[q + 1, q] = -b[j + 1]
+    s = 1.0 / np.sqrt(a[free_cols])
+    lam, U = np.linalg.eigh(s[:, None] * L * s[None, :])
+    if lam.min() <= 1e-12 * lam.max():
+        # sealed at both ends with no held column: the constant mode along j has no
+        # Dirichlet condition, and without a held row neither has T1 (M singular)
+        if not row_held.any():
+            return None
+        lam = np.maximum(lam, 0.0)
+    basis = np.zeros((2 * n2 + 3, n2 + 1))
+    basis[free_cols, :nm] = s[:, None] * U
+    basis[n2 + 3:n2 + 3 + nm, :n2] = basis[:n2, :nm].T
+    basis[n2, :nm] = lam
+    basis[n2, n2] = nm
+    basis[n2 + 1, :n2] = a
+    basis[n2 + 2, :] = b
+    rows = np.unique(ci)
+    nd = rows.size
+    cells = np.zeros((1 + ci.size + nd + n1, 3), dtype=np.int64)
+    cells[0] = (ci.size, nd, 0)
+    m_of = {int(r): m for m, r in enumerate(rows)}
+    for c, (i, j) in enumerate(zip(ci, cj)):
+        cells[1 + c] = (i, j, m_of[int(i)])
+    cells[1 + ci.size:1 + ci.size + nd, 0] = rows
+    cells[1 + ci.size + nd:, 0] = row_held.astype(np.int64)
+    return basis, cells
+
+
+def allocate(n1, n2, cells):
+    """Scratch (work, vec, chol) of ``factor`` / ``solve`` for a plan's cells."""
+    ns, nd = int(cells[0, 0]), int(cells[0, 1])
+    return (np.zeros((9 + nd, n1, n2)), np.zeros((8, max(n1, n2, ns, 1))),
+            np.zeros((max(ns, 1), max(ns, 1))))
+
+
+def dummy():
+    """Arguments that mark a film the solver does not serve."""
+    return (np.zeros((1, 1)), np.zeros((1, 3), dtype=np.int64), np.zeros((1, 1, 1)),
+            np.zeros((1, 1)), np.zeros((1, 1)))
+
+
+@jit
+def _mode_solve(X, n1, nm, work, vec):
+    """X[:, :nm] <- (T1 + lambda_k diag(Gz))^-1 X, every mode k at once (in place)."""
+    ib = work[0]
+    cp = work[1]
+    z = work[2]
+    lo = vec[2]
+    s0 = vec[3]
+    s1 = vec[4]
+    for k in range(nm):
+        X[0, k] *= ib[0, k]
+    for i in range(1, n1):
+        li = lo[i]
+        for k in range(nm):
+            X[i, k] = (X[i, k] - li * X[i - 1, k]) * ib[i, k]
+    for i in range(n1 - 2, -1, -1):
+        for k in range(nm):
+            X[i, k] -= cp[i, k] * X[i + 1, k]
+    for k in range(nm):
+        f = (X[0, k] + s0[k] * X[n1 - 1, k]) * s1[k]
+        for i in range(n1):
+            X[i, k] -= f * z[i, k]
+
+
+@jit
+def factor(g1, g2, fixed, basis, cells, work, vec, chol):
+    """Per-solve part of the preconditioner for the conductances g1, g2 (kg/(s Pa)).
+
+    Returns False if the mode systems or the capacitance matrix are not positive
+    definite (the caller then uses the line-multigrid solver)."""
+    n1, n2 = g1.shape
+    nm = int(basis[n2, n2])
+    ns = cells[0, 0]
+    nd = cells[0, 1]
+    rowfix = 1 + ns + nd
+    a = basis[n2 + 1]
+    b = basis[n2 + 2]
+    G1 = vec[0]
+    Gz = vec[1]
+    # least-squares fits g1[i, j] ~ G1[i] a[j], g2[i, j] ~ Gz[i] b[j] over the free columns
+    saa = 0.0
+    sbb = 0.0
+    for j in range(n2):
+        saa += a[j] * a[j]
+    for jf in range(n2 + 1):
+        sbb += b[jf] * b[jf]
+    for i in range(n1):
+        s = 0.0
+        for j in range(n2):
+            s += g1[i, j] * a[j]
+        G1[i] = s / saa
+        s = 0.0
+        for jf in range(n2 + 1):
+            s += g2[i, jf] * b[jf]
+        Gz[i] = s / sbb
+    # mode systems: row i couples to i-1 by -G1[i] and to i+1 by -G1[i+1]; held rows are
+    # identity rows (their right-hand side is zero, so the couplings into them do not act)
+    lam = basis[n2]
+    ib = work[0]
+    cp = work[1]
+    z = work[2]
+    lo = vec[2]
+    s0 = vec[3]
+    s1 = vec[4]
+    fix0 = cells[rowfix, 0] != 0
+    fixn = cells[rowfix + n1 - 1, 0] != 0
+    for i in range(n1):
+        lo[i] = 0.0 if (i == 0 or cells[rowfix + i, 0] != 0) else -G1[i]
+    # the periodic closure (T[0, n1 - 1] = alpha, T[n1 - 1, 0] = beta) by Sherman-Morrison;
+    # a held row 0 or n1 - 1 cuts it
+    alpha = 0.0 if (fix0 or fixn) else -G1[0]
+    beta = alpha
+    up0 = 0.0 if fix0 else -G1[1]
+    for k in range(nm):
+        d0 = 1.0 if fix0 else G1[0] + G1[1] + lam[k] * Gz[0]
+        gamma = -d0
+        dd = d0 - gamma
+        if not dd > 0.0:
+            return False
+        ib[0, k] = 1.0 / dd
+        cp[0, k] = up0 * ib[0, k]
+        z[0, k] = gamma * ib[0, k]
+        s0[k] = alpha / gamma
+    for i in range(1, n1):
+        ip = i + 1 if i < n1 - 1 else 0
+        held = cells[rowfix + i, 0] != 0
+        li = lo[i]
+        ui = 0.0 if (held or i == n1 - 1) else -G1[ip]
+        last = i == n1 - 1
+        for k in range(nm):
+            dd = 1.0 if held else G1[i] + G1[ip] + lam[k] * Gz[i]
+            if last:
+                dd -= alpha * beta / (-(1.0 if fix0 else G1[0] + G1[1] + lam[k] * Gz[0]))
+            piv = dd - li * cp[i - 1, k]
+            if not piv > 0.0:
+                return False
+            ib[i, k] = 1.0 / piv
+            cp[i, k] = ui * ib[i, k]
+            z[i, k] = ((beta if last else 0.0) - li * z[i - 1, k]) * ib[i, k]
+    for i in range(n1 - 2, -1, -1):
+        for k in range(nm):
+            z[i, k] -= cp[i, k] * z[i + 1, k]
+    for k in range(nm):
+        den = 1.0 + z[0, k] + s0[k] * z[n1 - 1, k]
+        if den == 0.0:
+            return False
+        s1[k] = 1.0 / den
+    if ns == 0:
+        return True
+    # inverse columns of the mode systems at the distinct capacitance rows
+    for m in range(nd):
+        X = work[9 + m]
+        im = cells[1 + ns + m, 0]
+        for i in range(n1):
+            for k in range(nm):
+                X[i, k] = 0.0
+        for k in range(nm):
+            X[im, k] = 1.0
+        _mode_solve(X, n1, nm, work, vec)
+    # C[c, d] = sum_k V[j_c, k] V[j_d, k] Tinv_k[i_c, i_d] (upper triangle, d >= c)
+    for c in range(ns):
+        ic = cells[1 + c, 0]
+        jc = cells[1 + c, 1]
+        for d in range(c, ns):
+            jd = cells[1 + d, 1]
+            X = work[9 + cells[1 + d, 2]]
+            # four partial sums: a single chain of dependent additions is latency-bound
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            s3 = 0.0
+            k = 0
+            while k + 3 < nm:
+                s0 += basis[jc, k] * basis[jd, k] * X[ic, k]
+                s1 += basis[jc, k + 1] * basis[jd, k + 1] * X[ic, k + 1]
+                s2 += basis[jc, k + 2] * basis[jd, k + 2] * X[ic, k + 2]
+                s3 += basis[jc, k + 3] * basis[jd, k + 3] * X[ic, k + 3]
+                k += 4
+            while k < nm:
+                s0 += basis[jc, k] * basis[jd, k] * X[ic, k]
+                k += 1
+            chol[c, d] = (s0 + s1) + (s2 + s3)
+    # C = U^T U, right-looking by rows (the updates run along contiguous rows)
+    for c in range(ns):
+        dg = chol[c, c]
+        if not dg > 0.0:
+            return False
+        dg = np.sqrt(dg)
+        chol[c, c] = dg
+        inv = 1.0 / dg
+        for d in range(c + 1, ns):
+            chol[c, d] *= inv
+        for d in range(c + 1, ns):
+            u = chol[c, d]
+            for q in range(d, ns):
+                chol[d, q] -= u * chol[c, q]
+    return True
+
+
+@jit
+def _row_dot(x, y, start, stop):
+    """Sum of x[k] * y[k] for k in [start, stop), in four partial sums (latency)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    k = start
+    while k + 3 < stop:
+        s0 += x[k] * y[k]
+        s1 += x[k + 1] * y[k + 1]
+        s2 += x[k + 2] * y[k + 2]
+        s3 += x[k + 3] * y[k + 3]
+        k += 4
+    while k < stop:
+        s0 += x[k] * y[k]
+        k += 1
+    return (s0 + s1) + (s2 + s3)
+
+
+@jit
+def precondition(r, fixed, basis, cells, work, vec, chol, out):
+    """out <- M^-1 r restricted to the free cells (zero on supply cells), M the separable
+    operator of the last ``factor``; r (kg/s), out (Pa)."""
+    n1, n2 = r.shape
+    nm = int(basis[n2, n2])
+    ns = cells[0, 0]
+    nd = cells[0, 1]
+    X = work[7]
+    for i in range(n1):
+        for k in range(nm):
+            X[i, k] = 0.0
+        for j in range(n2):
+            rv = r[i, j]
+            if rv != 0.0 and fixed[i, j] < 0:
+                for k in range(nm):
+                    X[i, k] += basis[j, k] * rv
+    _mode_solve(X, n1, nm, work, vec)
+    if ns > 0:
+        y = vec[5]
+        w = vec[6]
+        for c in range(ns):
+            y[c] = _row_dot(basis[cells[1 + c, 1]], X[cells[1 + c, 0]], 0, nm)
+        for c in range(ns):          # C w = y: U^T v = y (in y), then U w = v
+            y[c] /= chol[c, c]
+            v = y[c]
+            for q in range(c + 1, ns):
+                y[q] -= chol[c, q] * v
+        for c in range(ns - 1, -1, -1):
+            w[c] = (y[c] - _row_dot(chol[c], w, c + 1, ns)) / chol[c, c]
+        W = work[8]
+        for m in range(nd):
+            for k in range(nm):
+                W[m, k] = 0.0
+        for c in range(ns):
+            m = cells[1 + c, 2]
+            wc = w[c]
+            jc = cells[1 + c, 1]
+            for k in range(nm):
+                W[m, k] += basis[jc, k] * wc
+        for m in range(nd):
+            T = work[9 + m]
+            for i in range(n1):
+                for k in range(nm):
+                    X[i, k] -= T[i, k] * W[m, k]
+    for i in range(n1):
+        for j in range(n2):
+            out[i, j] = 0.0
+        for k in range(nm):
+            xv = X[i, k]
+            vt = basis[n2 + 3 + k]
+            for j in range(n2):
+                out[i, j] += vt[j] * xv
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                out[i, j] = 0.0
+
+
+@jit
+def _operator(d, g1, g2, fixed, q):
+    """q <- A d on the free cells for a correction d that is zero on supply cells."""
+    n1, n2 = d.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                q[i, j] = 0.0
+                continue
+            v = (g1[i, j] + g1[ip, j] + g2[i, j] + g2[i, j + 1]) * d[i, j]
+            v -= g1[i, j] * d[im, j] + g1[ip, j] * d[ip, j]
+            if j > 0:
+                v -= g2[i, j] * d[i, j - 1]
+            if j < n2 - 1:
+                v -= g2[i, j + 1] * d[i, j + 1]
+            q[i, j] = v
+
+
+@jit
+def _residual(p, b, g1, g2, fixed, R):
+    """R <- b - A p on the free cells (kg/s), 0 on supply cells."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                R[i, j] = 0.0
+                continue
+            v = b[i, j] - (g1[i, j] + g1[ip, j] + g2[i, j] + g2[i, j + 1]) * p[i, j]
+            v += g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
+            if j > 0:
+                v += g2[i, j] * p[i, j - 1]
+            if j < n2 - 1:
+                v += g2[i, j + 1] * p[i, j + 1]
+            R[i, j] = v
+
+
+@jit
+def _dot(x, y):
+    """Sum of x * y over the field, in four partial sums (latency)."""
+    n1, n2 = x.shape
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    for i in range(n1):
+        j = 0
+        while j + 3 < n2:
+            s0 += x[i, j] * y[i, j]
+            s1 += x[i, j + 1] * y[i, j + 1]
+            s2 += x[i, j + 2] * y[i, j + 2]
+            s3 += x[i, j + 3] * y[i, j + 3]
+            j += 4
+        while j < n2:
+            s0 += x[i, j] * y[i, j]
+            j += 1
+    return (s0 + s1) + (s2 + s3)
+
+
+@jit
+def _largest(x):
+    n1, n2 = x.shape
+    big = 0.0
+    for i in range(n1):
+        for j in range(n2):
+            v = abs(x[i, j])
+            big = v if v > big else big
+    return big
+
+
+@jit
+def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, stats):
+    """Conjugate gradients on A p = b from p as given (supply cells hold their values).
+
+    Stops when the largest pressure update, or the next one as the preconditioned
+    residual M^-1 r estimates it (exact where A = M: a separable film stops after the one
+    iteration that solves it), falls below ``tol`` times the field's span
+    (reynolds.pressure_span), the line-multigrid solver's test. stats[0] <- iterations,
+    stats[1] <- last relative update (or its estimate), stats[3] <- 1 converged / 0 not.
+    Returns True if converged; False (also on a breakdown: a non-positive curvature, NaN)
+    leaves p at the last iterate and the caller restarts another solver.
+    """
+    n1, n2 = p.shape
+    R = work[3]
+    Z = work[4]
+    D = work[5]
+    Q = work[6]
+    _residual(p, b, g1, g2, fixed, R)
+    precondition(R, fixed, basis, cells, work, vec, chol, Z)
+    for i in range(n1):
+        for j in range(n2):
+            D[i, j] = Z[i, j]
+    rz = _dot(R, Z)
+    it = 0
+    rel = 1.0
+    ok = False
+    while it < max_iter:
+        it += 1
+        if rz == 0.0:
+            rel = 0.0
+            ok = True
+            break
+        _operator(D, g1, g2, fixed, Q)
+        dq = _dot(D, Q)
+        if not dq > 0.0 or not rz > 0.0:
+            break
+        alpha = rz / dq
+        big = 0.0
+        for i in range(n1):
+            for j in range(n2):
+                dp = alpha * D[i, j]
+                p[i, j] += dp
+                R[i, j] -= alpha * Q[i, j]
+                dp = abs(dp)
+                big = dp if dp > big else big
+        span = pressure_span(p, 1.0)
+        rel = big / span
+        if rel < tol:
+            ok = True
+            break
+        if not rel == rel:
+            break
+        if it % TRUE_RESIDUAL_EVERY == 0:
+            _residual(p, b, g1, g2, fixed, R)
+        precondition(R, fixed, basis, cells, work, vec, chol, Z)
+        est = _largest(Z) / span
+        if est < tol:
+            rel = est
+            ok = True
+            break
+        rz_new = _dot(R, Z)
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(n1):
+            for j in range(n2):
+                D[i, j] = Z[i, j] + beta * D[i, j]
+    stats[0] = it
+    stats[1] = rel
+    stats[3] = 1.0 if ok else 0.0
+    return ok
