@@ -52,6 +52,12 @@ MAX_CAPACITANCE = 96
 #: Conjugate-gradient iterations before a solve gives up (the caller then falls back to
 #: the line-multigrid solver); warm-started solves take 1-4.
 MAX_ITER = 40
+#: A solve also stops when the next update as the preconditioned residual estimates it
+#: falls below this fraction of the tolerance: exact for a separable film (whose one
+#: iteration then suffices), an under-estimate where the preconditioner is approximate
+#: (tilted 64x16 journal, 0.03 rad orbit steps, tol 1e-7: load errors 8e-7 with the
+#: estimate at the tolerance itself, 4e-8 without the estimate, the same iterations).
+ESTIMATE_FACTOR = 0.1
 #: The recursively updated residual is replaced by the true one every so many iterations
 #: (round-off drift at tight tolerances).
 TRUE_RESIDUAL_EVERY = 10
@@ -454,10 +460,10 @@ def _largest(x):
 def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, stats):
     """Conjugate gradients on A p = b from p as given (supply cells hold their values).
 
-    Stops when the largest pressure update, or the next one as the preconditioned
-    residual M^-1 r estimates it (exact where A = M: a separable film stops after the one
-    iteration that solves it), falls below ``tol`` times the field's span
-    (reynolds.pressure_span), the line-multigrid solver's test. stats[0] <- iterations,
+    Stops when the largest pressure update falls below ``tol`` times the field's span
+    (reynolds.pressure_span), the line-multigrid solver's test, or the next update as
+    the preconditioned residual M^-1 r estimates it below ESTIMATE_FACTOR times that
+    (exact where A = M: a separable film stops after the one iteration that solves it). stats[0] <- iterations,
     stats[1] <- last relative update (or its estimate), stats[3] <- 1 converged / 0 not.
     Returns True if converged; False (also on a breakdown: a non-positive curvature, NaN)
     leaves p at the last iterate and the caller restarts another solver.
@@ -506,7 +512,7 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
             _residual(p, b, g1, g2, fixed, R)
         precondition(R, fixed, basis, cells, work, vec, chol, Z)
         est = _largest(Z) / span
-        if est < tol:
+        if est < ESTIMATE_FACTOR * tol:
             rel = est
             ok = True
             break
