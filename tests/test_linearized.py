@@ -71,10 +71,14 @@ def test_threshold_sign_change():
     """Below the threshold the whirl decays, above it grows (Lund's rigid-rotor threshold
     of this bearing lies between the two speeds, tests/test_whirl_onset.py)."""
     for speed, unstable in ((600.0, False), (2000.0, True)):
-        op, _ = _reference(speed, "half-sommerfeld")
+        op, ref = _reference(speed, "half-sommerfeld")
         SC, model, q = _model(speed, op, "half-sommerfeld")
         lam = model.eigenvalues(0.0, q, np.zeros_like(q))
-        assert (lam[0].real > 0) == unstable, (speed, lam[:2])
+        # the translational whirl (below the threshold the undamped axial and tilt modes of
+        # the linear bearing, real parts at round-off of either sign, are the least stable)
+        got = lam[np.argmin(np.abs(lam - ref))]
+        assert (got.real > 0) == unstable, (speed, got, lam[:2])
+        assert (ref.real > 0) == unstable
 
 
 def test_linearized_bad_input():

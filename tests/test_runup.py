@@ -100,6 +100,9 @@ class FailingFilmHook:
         geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=30e-6)
         self.films = {"bad": eh.JournalFilm(geo, n_circ=16, n_axial=4, max_iter=1,
                                             tol=1e-14, cavitation="half-sommerfeld")}
+        # by the line-multigrid solver: conjugate gradients solve this aligned film exactly
+        # in its one iteration
+        self.films["bad"].separable = False
         self.t_on = t_on
         self.kin = self.films["bad"].kinematics(ex=1e-6, omega_journal=100.0)
 
