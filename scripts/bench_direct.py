@@ -33,12 +33,13 @@ def film(grid, direct, tol=1e-7):
     return f
 
 
-def compare(grid, step, n, settle=20):
-    """(iterations, median times (s), median time ratio, load errors) direct / iterative."""
-    films = [film(grid, True), film(grid, False), film(grid, False, 1e-11)]
-    if not films[0].direct:
-        raise SystemExit(f"grid {grid}: direct Newton serves at most "
-                         f"{DIRECT_MAX_N2} cells across")
+def orbit_pairs(films, step, n, settle=20, tilt=0.0, time_commit=False):
+    """Step films[0], films[1] (timed, interleaved in alternating order) and films[2] (the
+    reference) along the same whirl orbit (eccentricity 0.5, whirl 1000 rad/s, journal
+    2000 rad/s; ``tilt`` (rad): the journal tilt about x, precessing with the whirl),
+    ``step`` rad per time step, each solve followed by a commit (timed with it if
+    ``time_commit``). Returns (mean iterations, median times (s), median per-pair time
+    ratio, largest load errors against the reference relative to the load)."""
     kins = [f.kinematics(omega_journal=2000.0) for f in films]
     e, whirl = 0.5 * 15e-6, 1000.0
     dt = step / whirl
@@ -51,9 +52,13 @@ def compare(grid, step, n, settle=20):
         for q in order:
             kin = kins[q]
             kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
+            kin[2] = tilt * math.cos(a)
             kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+            kin[6] = -tilt * whirl * math.sin(a)
             t0 = time.perf_counter()
             out = films[q].solve_kin(kin, dt)
+            if time_commit:
+                films[q].commit()
             dtime = time.perf_counter() - t0
             if k >= settle and q < 2:
                 t[q, k - settle] = dtime
@@ -64,9 +69,19 @@ def compare(grid, step, n, settle=20):
             for q in range(2):
                 o = films[q].out
                 err[q] = max(err[q], max(abs(o[0] - ref[0]), abs(o[1] - ref[1])) / scale)
-        for f in films:
-            f.commit()
+        if not time_commit:
+            for f in films:
+                f.commit()
     return its / n, np.median(t, axis=1), float(np.median(t[0] / t[1])), err
+
+
+def compare(grid, step, n, settle=20):
+    """(iterations, median times (s), median time ratio, load errors) direct / iterative."""
+    films = [film(grid, True), film(grid, False), film(grid, False, 1e-11)]
+    if not films[0].direct:
+        raise SystemExit(f"grid {grid}: direct Newton serves at most "
+                         f"{DIRECT_MAX_N2} cells across")
+    return orbit_pairs(films, step, n, settle)
 
 
 def main():

@@ -15,17 +15,14 @@ load. A benchmark, not a test:
                                       [--steps 300] [--orbit-step 1e-3 0.03 0.1] [--tilt 0]
 """
 import argparse
-import math
 import os
 import sys
-import time
-
-import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 import host_reference  # noqa: E402
 from bench_films import case  # noqa: E402
+from bench_direct import orbit_pairs  # noqa: E402
 
 
 def film(model, grid, separable, tol=1e-7):
@@ -42,35 +39,7 @@ def compare(model, grid, step, n, tilt=0.0, settle=20):
              film(model, grid, False, 1e-11)]
     if not films[0].separable:
         raise SystemExit(f"{model} {grid}: the separable solver does not serve this film")
-    kins = [f.kinematics(omega_journal=2000.0) for f in films]
-    e, whirl = 0.5 * 15e-6, 1000.0
-    dt = step / whirl
-    t = np.zeros((2, n))
-    its = np.zeros(2)
-    err = np.zeros(2)
-    for k in range(settle + n):
-        a = whirl * k * dt
-        order = (0, 1, 2) if k % 2 else (1, 0, 2)
-        for q in order:
-            kin = kins[q]
-            kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-            kin[2] = tilt * math.cos(a)
-            kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
-            kin[6] = -tilt * whirl * math.sin(a)
-            t0 = time.perf_counter()
-            out = films[q].solve_kin(kin, dt)
-            films[q].commit()
-            dtime = time.perf_counter() - t0
-            if k >= settle and q < 2:
-                t[q, k - settle] = dtime
-                its[q] += out[10]
-        ref = films[2].out
-        scale = abs(ref[0]) + abs(ref[1])
-        if k >= settle:
-            for q in range(2):
-                o = films[q].out
-                err[q] = max(err[q], max(abs(o[0] - ref[0]), abs(o[1] - ref[1])) / scale)
-    return its / n, np.median(t, axis=1), float(np.median(t[0] / t[1])), err
+    return orbit_pairs(films, step, n, settle, tilt, time_commit=True)
 
 
 def main():

@@ -44,7 +44,7 @@ chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
 import numpy as np
 
 from .._jit import jit
-from .reynolds import pressure_span
+from .reynolds import pressure_span, linear_residual_field
 
 #: Largest number of capacitance cells (supply cells outside held rows and columns) for
 #: which the solver is offered: the per-solve capacitance matrix costs ~ns^2 n2 + ns^3/6.
@@ -406,21 +406,11 @@ def _operator(d, g1, g2, fixed, q):
 @jit
 def _residual(p, b, g1, g2, fixed, R):
     """R <- b - A p on the free cells (kg/s), 0 on supply cells."""
+    linear_residual_field(p, b, g1, g2, fixed, R)
     n1, n2 = p.shape
     for i in range(n1):
-        im = i - 1 if i > 0 else n1 - 1
-        ip = i + 1 if i < n1 - 1 else 0
         for j in range(n2):
-            if fixed[i, j] >= 0:
-                R[i, j] = 0.0
-                continue
-            v = b[i, j] - (g1[i, j] + g1[ip, j] + g2[i, j] + g2[i, j + 1]) * p[i, j]
-            v += g1[i, j] * p[im, j] + g1[ip, j] * p[ip, j]
-            if j > 0:
-                v += g2[i, j] * p[i, j - 1]
-            if j < n2 - 1:
-                v += g2[i, j + 1] * p[i, j + 1]
-            R[i, j] = v
+            R[i, j] = -R[i, j]
 
 
 @jit
