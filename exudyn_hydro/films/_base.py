@@ -354,6 +354,8 @@ class FilmHistory:
         if self.model not in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
             return
         if not self.freeze or self.separable:
+            # the separable solver factors its preconditioner at the first solve of each
+            # time step (kernels/film_solve.py): a commit drops it
             self._ext[1] = 0.0
             self._frozen = None
             return

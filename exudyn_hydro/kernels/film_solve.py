@@ -280,8 +280,11 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     sb, sc, sw, sv, sch: the separable conjugate-gradient solver's plan and scratch
     (separable.py; sb of shape (1, 1): the film is not served). Full-film solves of films it
     serves go by it first; one that does not converge in separable.MAX_ITER goes on to the
-    line-multigrid solver, restarted from the warm start.
-    ext[1] != 0: the full-film line factors and multigrid hierarchy in the workspace were
+    line-multigrid solver, restarted from the warm start. Its preconditioner is factored
+    by the first solve after a commit (ext[1] <- 1) and serves the time step's later
+    solves while its fits hold (separable.fits) and they converge in
+    separable.FROZEN_MAX_ITER; else the solve factors its own.
+    ext[1] != 0 (films the separable solver does not serve): the full-film line factors and multigrid hierarchy in the workspace were
     frozen at the last accepted state (build_full_film_operator) and serve as they are; a
     solve
     that has to build its own clears the flag.
@@ -365,10 +368,24 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         if sb.shape[0] > 1:
             linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                           F_acc, inv_dt, fixed, bsrc)
-            if SEP.factor(g1, g2, fixed, sb, sc, sw, sv, sch):
-                lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
-                done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, lim, stats)
+            lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
+            if ext[1] != 0.0 and SEP.fits(g1, g2, sb, sv):
+                # the preconditioner of an earlier solve of this time step (the first
+                # factors it; FilmHistory.commit drops it), while its fits still hold
+                flim = SEP.FROZEN_MAX_ITER if SEP.FROZEN_MAX_ITER < lim else lim
+                done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, flim,
+                                 stats)
                 used = stats[0]
+                if not done:
+                    _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False,
+                                p_floor, T, prm)
+            if not done:
+                ext[1] = 0.0
+                if SEP.factor(g1, g2, fixed, sb, sc, sw, sv, sch):
+                    ext[1] = 1.0
+                    done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, lim,
+                                     stats)
+                    used += stats[0]
             if not done:
                 _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor,
                             T, prm)
@@ -376,7 +393,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         # then one built for this state, then that with the plain (not over-) correction:
         # the over-corrected multigrid diverges on some semi-coarsened grids (an odd radial
         # count); each restarts from the same warm start
-        frozen = ext[1] != 0.0 and _frozen_fits(g1, g2, fixed, Li, Lj)
+        frozen = ext[1] != 0.0 and sb.shape[0] == 1 and _frozen_fits(g1, g2, fixed, Li, Lj)
         for attempt in range(3):
             if done:
                 break

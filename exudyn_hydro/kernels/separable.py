@@ -52,6 +52,12 @@ MAX_CAPACITANCE = 96
 #: Conjugate-gradient iterations before a solve gives up (the caller then falls back to
 #: the line-multigrid solver); warm-started solves take 1-4.
 MAX_ITER = 40
+#: A solve reuses the preconditioner factored by an earlier solve of its time step
+#: (film_solve.solve_film) while the fitted G1, Gz of its conductances are within FIT of
+#: that solve's, for at most FROZEN_MAX_ITER iterations; else it factors its own.
+#: Trial states of one step differ by ~1e-3; steps of 0.1 rad of a whirl orbit by ~0.15.
+FIT = 0.02
+FROZEN_MAX_ITER = 10
 #: A solve also stops when the next update as the preconditioned residual estimates it
 #: falls below this fraction of the tolerance: exact for a separable film (whose one
 #: iteration then suffices), an under-estimate where the preconditioner is approximate
@@ -171,6 +177,34 @@ def _mode_solve(X, n1, nm, work, vec):
 
 
 @jit
+def _fit(g, w, i, n):
+    """sum_j g[i, j] w[j] / sum_j w[j]^2 over j < n: the least-squares factor of line i."""
+    s = 0.0
+    ww = 0.0
+    for j in range(n):
+        s += g[i, j] * w[j]
+        ww += w[j] * w[j]
+    return s / ww
+
+
+@jit
+def fits(g1, g2, basis, vec):
+    """True if the conductances' fitted G1, Gz are within FIT of those of the last
+    ``factor`` (kept in vec[0], vec[1])."""
+    n1, n2 = g1.shape
+    a = basis[n2 + 1]
+    b = basis[n2 + 2]
+    for i in range(n1):
+        g = _fit(g1, a, i, n2)
+        if abs(g - vec[0, i]) > FIT * abs(vec[0, i]):
+            return False
+        g = _fit(g2, b, i, n2 + 1)
+        if abs(g - vec[1, i]) > FIT * abs(vec[1, i]):
+            return False
+    return True
+
+
+@jit
 def factor(g1, g2, fixed, basis, cells, work, vec, chol):
     """Per-solve part of the preconditioner for the conductances g1, g2 (kg/(s Pa)).
 
@@ -185,22 +219,11 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
     b = basis[n2 + 2]
     G1 = vec[0]
     Gz = vec[1]
-    # least-squares fits g1[i, j] ~ G1[i] a[j], g2[i, j] ~ Gz[i] b[j] over the free columns
-    saa = 0.0
-    sbb = 0.0
-    for j in range(n2):
-        saa += a[j] * a[j]
-    for jf in range(n2 + 1):
-        sbb += b[jf] * b[jf]
+    # least-squares fits g1[i, j] ~ G1[i] a[j], g2[i, j] ~ Gz[i] b[j] (a = 0 on held
+    # columns, b = 0 on faces between them)
     for i in range(n1):
-        s = 0.0
-        for j in range(n2):
-            s += g1[i, j] * a[j]
-        G1[i] = s / saa
-        s = 0.0
-        for jf in range(n2 + 1):
-            s += g2[i, jf] * b[jf]
-        Gz[i] = s / sbb
+        G1[i] = _fit(g1, a, i, n2)
+        Gz[i] = _fit(g2, b, i, n2 + 1)
     # mode systems: row i couples to i-1 by -G1[i] and to i+1 by -G1[i+1]; held rows are
     # identity rows (their right-hand side is zero, so the couplings into them do not act)
     lam = basis[n2]
