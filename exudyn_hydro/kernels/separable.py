@@ -3,7 +3,8 @@
 The full-film balance A p = b (Poiseuille conductances g1 across the faces along the
 periodic index i, g2 across those along j; reynolds.linear_source) is symmetric positive
 definite on the free cells. Where the gap varies along i only (an aligned journal, an
-untilted thrust runner) and the viscosity is uniform, the conductances factor as
+untilted thrust runner) and the viscosity varies along j at most, the conductances
+factor as
 g1[i, j] = G1[i] a[j] and g2[i, j] = Gz[i] b[j], with a, b fixed by the grid, and
 
     M = T1 (x) diag(a) + diag(Gz) (x) Lb
@@ -16,13 +17,15 @@ columns j fixed at every i (a circumferential groove) and rows i fixed at every 
 (a full-length axial groove) are left out of the modes exactly; the remaining supply
 cells (feed holes, partial grooves) enter by the capacitance matrix
 C = E^T M^-1 E of those cells, so that the preconditioner is the exact inverse of M
-restricted to the free cells. A tilt or a viscosity that varies across the film makes
-A differ from M; conjugate gradients then take a few more iterations, each one
-operator product and one preconditioner application.
+restricted to the free cells. A tilt, or a viscosity that varies along i, makes A
+differ from M; conjugate gradients then take a few more iterations, each one operator
+product and one preconditioner application.
 
-``plan`` (Python, at film set-up) fits a and b to reference conductances of the grid and
-finds the modes and capacitance cells; ``factor`` builds the per-solve part (G1, Gz from
-the actual conductances, the mode factors, the capacitance matrix); ``solve`` iterates.
+``plan`` (Python, at film set-up and when the temperature is set) fits a and b to
+reference conductances of the grid and finds the modes and capacitance cells; ``factor``
+builds the state's part (G1, Gz fitted to the actual conductances, the mode factors, the
+capacitance matrix; film_solve.solve_film calls it at the first solve of a time step and
+when ``fits`` fails); ``solve`` iterates.
 Units: conductances kg/(s Pa), pressures Pa, residuals kg/s.
 
 Array layout (allocated by ``allocate``; kernels allocate nothing):
