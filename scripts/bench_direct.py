@@ -75,6 +75,13 @@ def orbit_pairs(films, step, n, settle=20, tilt=0.0, time_commit=False):
     return its / n, np.median(t, axis=1), float(np.median(t[0] / t[1])), err
 
 
+def report(step, it, med, ratio, err):
+    """Print one orbit step's line of orbit_pairs' figures."""
+    print(f"  orbit step {step:6.0e} rad: iterations {it[0]:.2f} / {it[1]:.2f}, median "
+          f"{med[0] * 1e6:.0f} / {med[1] * 1e6:.0f} us, per-pair time ratio {ratio:.2f}, "
+          f"load error vs 1e-11 {err[0]:.1e} / {err[1]:.1e}")
+
+
 def compare(grid, step, n, settle=20):
     """(iterations, median times (s), median time ratio, load errors) direct / iterative."""
     films = [film(grid, True), film(grid, False), film(grid, False, 1e-11)]
@@ -95,10 +102,7 @@ def main():
     print(f"two-phase {a.grid[0]}x{a.grid[1]}, tolerance 1e-7, {a.steps} interleaved solves "
           f"per step size; direct / iterative")
     for step in a.orbit_step:
-        it, med, ratio, err = compare(tuple(a.grid), step, a.steps)
-        print(f"  orbit step {step:6.0e} rad: iterations {it[0]:.2f} / {it[1]:.2f}, median "
-              f"{med[0] * 1e6:.0f} / {med[1] * 1e6:.0f} us, per-pair time ratio {ratio:.2f}, "
-              f"load error vs 1e-11 {err[0]:.1e} / {err[1]:.1e}")
+        report(step, *compare(tuple(a.grid), step, a.steps))
     print(host_reference.line())
 
 

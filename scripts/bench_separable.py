@@ -22,7 +22,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 import host_reference  # noqa: E402
 from bench_films import case  # noqa: E402
-from bench_direct import orbit_pairs  # noqa: E402
+from bench_direct import orbit_pairs, report  # noqa: E402
 
 
 def film(model, grid, separable, tol=1e-7):
@@ -55,10 +55,7 @@ def main():
     print(f"{a.model} {a.grid[0]}x{a.grid[1]}, tilt {a.tilt:g} rad, tolerance 1e-7, "
           f"{a.steps} interleaved solves + commits per step size; CG / multigrid")
     for step in a.orbit_step:
-        it, med, ratio, err = compare(a.model, tuple(a.grid), step, a.steps, a.tilt)
-        print(f"  orbit step {step:6.0e} rad: iterations {it[0]:.2f} / {it[1]:.2f}, median "
-              f"{med[0] * 1e6:.0f} / {med[1] * 1e6:.0f} us, per-pair time ratio {ratio:.2f}, "
-              f"load error vs 1e-11 {err[0]:.1e} / {err[1]:.1e}")
+        report(step, *compare(a.model, tuple(a.grid), step, a.steps, a.tilt))
     print(host_reference.line())
 
 
