@@ -213,3 +213,13 @@ def test_preconditioner_reused_within_a_step_and_dropped_at_commit():
     h.tolerance = 1e-9
     h.set_state(f.get_state())
     assert np.array_equal(f.solve_kin(kin(6 * dt), dt), h.solve_kin(kin(6 * dt), dt))
+
+
+def test_planning_leaves_the_last_solve_in_place():
+    """Setting the temperature re-plans the solver from reference conductances of its own;
+    the last solve's gap and fields stay what result() reports."""
+    f = _grooved_film()
+    r0 = f.solve(ex=6e-6, ey=-3e-6, omega_journal=2000.0)
+    f.set_temperature(f.lubricant.T0 + 5.0)
+    r1 = f.result()
+    assert np.array_equal(r0.gap, r1.gap) and np.array_equal(r0.pressure, r1.pressure)

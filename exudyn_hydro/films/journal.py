@@ -286,10 +286,12 @@ class JournalFilm(FilmHistory):
     def _reference_conductances(self):
         """Face conductances (kg/(s Pa)) of the centred, aligned journal at rest, sealed
         edges zero: the grid's factors for the separable solver."""
+        # own arrays: the workspace keeps the last solve's gap and coefficients (result())
+        f1, f2 = np.zeros_like(self._g1), np.zeros_like(self._g2)
+        g1, g2 = f1.copy(), f2.copy()
         journal_coefficients(np.zeros(11), self._geo, self._prm[0], self._fl1, self._fl2,
-                             self._g1, self._c1, self._g2, self._c2, self._a, self._h,
-                             self._hdot)
-        g1, g2 = self._g1.copy(), self._g2.copy()
+                             g1, np.zeros_like(f1), g2, np.zeros_like(f2), f1.copy(),
+                             f1.copy(), f1.copy())
         if not self._open[0]:
             g2[:, 0] = 0.0
         if not self._open[1]:

@@ -549,12 +549,14 @@ class ThrustFilm(FilmHistory):
         """Face conductances (kg/(s Pa)) of the untilted runner at its nominal clearance,
         at rest, sealed edges zero: the grid's factors for the separable solver."""
         p = self._prm
+        # own arrays: the workspace keeps the last solve's gap and coefficients (result())
+        f1, f2 = np.zeros_like(self._g1), np.zeros_like(self._g2)
+        g1, g2 = f1.copy(), f2.copy()
         thrust_coefficients(self.kinematics(), p[0], p[17], p[16] != 0.0, self.dphi, self.r,
                             self.r_faces, self._redge, self._qa, self._nqa, self._qb,
                             self._nqb, self._qc, self._nqc, self._fmode, self._gmul2,
-                            self._eta, self._g1, self._c1, self._g2, self._c2, self._a,
-                            self._h, self._hdot, self._cscr)
-        g1, g2 = self._g1.copy(), self._g2.copy()
+                            self._eta, g1, np.zeros_like(f1), g2, np.zeros_like(f2),
+                            f1.copy(), f1.copy(), f1.copy(), np.zeros_like(self._cscr))
         if p[18] == 0.0:
             g2[:, 0] = 0.0
         if p[19] == 0.0:
