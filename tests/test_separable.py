@@ -166,11 +166,17 @@ def test_offered_only_where_it_serves():
     assert not f.separable
     f.separable = True
     assert f.separable
-    # too many supply cells outside held rows and columns: not offered
+    # a partial groove's interior takes no capacitance cell, only its rim
+    groove = eh.JournalFilm(GEO, LUB, n_circ=128, n_axial=32, cavitation="half-sommerfeld",
+                            supply=(eh.AxialGroove(angle=1.0, width=math.radians(40),
+                                                   z_start=-0.004, z_end=0.004),))
+    held = (groove._fixed >= 0).sum()
+    assert groove.separable and held > SEP.MAX_CAPACITANCE
+    assert groove._sep[1][0, 0] < 0.5 * held
+    # too many rim cells (a dozen feed holes): not offered
+    holes = tuple(eh.FeedHole(angle=k * math.pi / 6, z=0.0, diameter=2e-3) for k in range(12))
     big = eh.JournalFilm(GEO, LUB, n_circ=128, n_axial=32, cavitation="half-sommerfeld",
-                         supply=(eh.AxialGroove(angle=1.0, width=math.radians(40),
-                                                z_start=-0.004, z_end=0.004),))
-    assert (big._fixed >= 0).sum() > SEP.MAX_CAPACITANCE
+                         supply=holes)
     assert not big.separable
     # sealed at both ends, fed by a hole only: M would be singular, not offered
     sealed = eh.JournalFilm(GEO, LUB, n_circ=32, n_axial=8, cavitation="none",

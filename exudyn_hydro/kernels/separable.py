@@ -14,10 +14,10 @@ j). The generalised eigenvectors of Lb v = lambda diag(a) v decouple M into one 
 tridiagonal system per mode, T1 + lambda_k diag(Gz): M^-1 costs two dense n2 x n2
 transforms per line and n2 tridiagonal solves. Supply cells are held (zero correction):
 columns j fixed at every i (a circumferential groove) and rows i fixed at every free j
-(a full-length axial groove) are left out of the modes exactly; the remaining supply
-cells (feed holes, partial grooves) enter by the capacitance matrix
-C = E^T M^-1 E of those cells, so that the preconditioner is the exact inverse of M
-restricted to the free cells. A tilt, or a viscosity that varies along i, makes A
+(a full-length axial groove) are left out of the modes exactly; the rims of the
+remaining supply features (feed holes, partial grooves: their cells next to a free cell)
+enter by the capacitance matrix C = E^T M^-1 E of those cells, so that the
+preconditioner is the exact inverse of M restricted to the free cells. A tilt, or a viscosity that varies along i, makes A
 differ from M; conjugate gradients then take a few more iterations, each one operator
 product and one preconditioner application.
 
@@ -49,8 +49,8 @@ import numpy as np
 from .._jit import jit
 from .reynolds import pressure_span, linear_residual_field
 
-#: Largest number of capacitance cells (supply cells outside held rows and columns) for
-#: which the solver is offered: the per-solve capacitance matrix costs ~ns^2 n2 + ns^3/6.
+#: Largest number of capacitance cells (rim cells of supply features outside held rows
+#: and columns) for which the solver is offered: the per-solve capacitance matrix costs ~ns^2 n2 + ns^3/6.
 MAX_CAPACITANCE = 96
 #: Conjugate-gradient iterations before a solve gives up (the caller then falls back to
 #: the line-multigrid solver); warm-started solves take 1-4.
@@ -90,7 +90,13 @@ def plan(g1_ref, g2_ref, fixed):
     row_held = held[:, free_cols].all(axis=1)
     if row_held.all():
         return None
-    cap = held & ~col_held[None, :] & ~row_held[:, None]
+    free = ~held
+    touches = np.roll(free, 1, axis=0) | np.roll(free, -1, axis=0)
+    touches[:, 1:] |= free[:, :-1]
+    touches[:, :-1] |= free[:, 1:]
+    # only supply cells next to a free cell: the five-point stencil couples the free cells
+    # to none behind them, so holding the rim holds the feature
+    cap = held & touches & ~col_held[None, :] & ~row_held[:, None]
     ci, cj = np.nonzero(cap)
     if ci.size > MAX_CAPACITANCE:
         return None
