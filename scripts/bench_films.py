@@ -9,7 +9,8 @@ solves take several times the iterations. Two tolerances: the one the bearing el
 (ONLINE_FILM_TOLERANCE, 1e-7; run-up trajectories do not change between 1e-9 and 1e-6)
 and the films' own default (1e-9). The commit after each solve is timed separately: for
 the full-film models it may rebuild the frozen operator (once per time step, however
-many solves the step makes). Prints medians over repeated calls and the first-call
+many solves the step makes). A second solve per step, 1e-9 m from the first, is timed as
+well ("again"). Prints medians over repeated calls and the first-call
 compile time (measured in a fresh process with an empty numba cache). A benchmark, not a
 test:
 
@@ -42,7 +43,10 @@ def case(model, n_circ, n_axial):
 
 def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
     """Median/quartile wall time (s) of warm-started solves along a whirl orbit, mean
-    iterations and median commit time (s). ``step``: orbit angle per time step (rad)."""
+    iterations, median commit time (s) and median time (s) of a second solve in the same
+    step at a state 1e-9 m away (what Newton's later residual evaluations of a time step
+    solve: the full-film solvers reuse what the first solve of the step built). ``step``:
+    orbit angle per time step (rad)."""
     f = case(model, n_circ, n_axial)
     f.tolerance = tol
     omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
@@ -60,7 +64,7 @@ def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
         set_state(k * dt)
         f.solve_kin(kin, dt)
         f.commit()
-    times, iters, commits = [], [], []
+    times, iters, commits, again = [], [], [], []
     for k in range(20, 20 + repeat):
         set_state(k * dt)
         t0 = time.perf_counter()
@@ -68,11 +72,18 @@ def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
         t1 = time.perf_counter()
         times.append(t1 - t0)
         iters.append(out[10])
+        kin[0] += 1e-9
+        t2 = time.perf_counter()
+        f.solve_kin(kin, dt)
+        again.append(time.perf_counter() - t2)
+        set_state(k * dt)
+        f.solve_kin(kin, dt)        # the step's state again: the commit accepts it
+        t1 = time.perf_counter()
         f.commit()
         commits.append(time.perf_counter() - t1)
     t = np.array(times)
     return (np.median(t), np.percentile(t, 25), np.percentile(t, 75), np.mean(iters),
-            np.median(commits))
+            np.median(commits), np.median(again))
 
 
 def compile_time():
@@ -103,19 +114,20 @@ def main():
     print(host_reference.line())
     rows = []
     print(f"{'model':>16} {'grid':>7} {'step':>6} {'tol':>6} {'median us':>10} "
-          f"{'IQR us':>15} {'iterations':>10} {'commit us':>10}")
+          f"{'IQR us':>15} {'iterations':>10} {'commit us':>10} {'again us':>9}")
     for n_circ, n_axial in ((64, 16), (128, 32)):
         for model in ("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"):
             for step in args.orbit_step:
                 for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
-                    med, q1, q3, it, cm = time_model(model, n_circ, n_axial, args.repeat,
-                                                     tol, step)
+                    med, q1, q3, it, cm, ag = time_model(model, n_circ, n_axial,
+                                                         args.repeat, tol, step)
                     rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", tol=tol,
                                      orbit_step=step, median_us=med * 1e6, q1_us=q1 * 1e6,
-                                     q3_us=q3 * 1e6, iterations=it, commit_us=cm * 1e6))
+                                     q3_us=q3 * 1e6, iterations=it, commit_us=cm * 1e6,
+                                     again_us=ag * 1e6))
                     print(f"{model:>16} {n_circ:>3}x{n_axial:<3} {step:6.0e} {tol:6.0e} "
                           f"{med * 1e6:10.1f} {q1 * 1e6:7.1f}-{q3 * 1e6:<7.1f} {it:10.1f} "
-                          f"{cm * 1e6:10.1f}")
+                          f"{cm * 1e6:10.1f} {ag * 1e6:9.1f}")
     ref_after = host_reference.reference_us()
     print(host_reference.line())
     ct = compile_time()
