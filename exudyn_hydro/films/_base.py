@@ -287,8 +287,8 @@ class FilmHistory:
     def separable(self):
         """True if full-film solves go by conjugate gradients with the separable
         preconditioner (kernels/separable.py; SEPARABLE_DEFAULT), on films it serves: a
-        full-film model with at most separable.MAX_CAPACITANCE supply cells outside held
-        rows and columns. False: the line sweeps and multigrid."""
+        full-film model whose supply features outside held rows and columns have at most
+        separable.MAX_CAPACITANCE rim cells. False: the line sweeps and multigrid."""
         return self._mg[13].shape[0] > 1
 
     @separable.setter

@@ -284,10 +284,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     by the first solve after a commit (ext[1] <- 1) and serves the time step's later
     solves while its fits hold (separable.fits) and they converge in
     separable.FROZEN_MAX_ITER; else the solve factors its own.
-    ext[1] != 0 (films the separable solver does not serve): the full-film line factors and multigrid hierarchy in the workspace were
-    frozen at the last accepted state (build_full_film_operator) and serve as they are; a
-    solve
-    that has to build its own clears the flag.
+    ext[1] != 0 (films the separable solver does not serve): the full-film line factors
+    and multigrid hierarchy in the workspace were frozen at the last accepted state
+    (build_full_film_operator) and serve as they are; a solve that has to build its own
+    clears the flag.
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
     j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
     flow fed by supply feature k (kg/s).
