@@ -9,10 +9,10 @@ solves take several times the iterations. Two tolerances: the one the bearing el
 (ONLINE_FILM_TOLERANCE, 1e-7; run-up trajectories do not change between 1e-9 and 1e-6)
 and the films' own default (1e-9). The commit after each solve is timed separately: for
 the full-film models it may rebuild the frozen operator (once per time step, however
-many solves the step makes). A second solve per step, 1e-9 m from the first, is timed as
-well ("again"). Prints medians over repeated calls and the first-call
-compile time (measured in a fresh process with an empty numba cache). A benchmark, not a
-test:
+many solves the step makes). A second solve per step, 1e-9 m from the first and started
+from its field, is timed as well ("again"). Prints medians over repeated calls and the
+first-call compile time (measured in a fresh process with an empty numba cache). A
+benchmark, not a test:
 
     python scripts/bench_films.py [--repeat 200] [--orbit-step 1e-3 0.1] [--json out.json]
 """
@@ -44,9 +44,10 @@ def case(model, n_circ, n_axial):
 def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
     """Median/quartile wall time (s) of warm-started solves along a whirl orbit, mean
     iterations, median commit time (s) and median time (s) of a second solve in the same
-    step at a state 1e-9 m away (what Newton's later residual evaluations of a time step
-    solve: the full-film solvers reuse what the first solve of the step built). ``step``:
-    orbit angle per time step (rad)."""
+    step at a state 1e-9 m away, started from the first one's field (FilmHistory.hold_start,
+    as the bearing elements start Newton's later evaluations and difference columns of a
+    time step; the full-film solvers also reuse what the first solve of the step built).
+    ``step``: orbit angle per time step (rad)."""
     f = case(model, n_circ, n_axial)
     f.tolerance = tol
     omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
@@ -73,9 +74,11 @@ def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
         times.append(t1 - t0)
         iters.append(out[10])
         kin[0] += 1e-9
+        f.hold_start()
         t2 = time.perf_counter()
         f.solve_kin(kin, dt)
         again.append(time.perf_counter() - t2)
+        f.release_start()
         set_state(k * dt)
         f.solve_kin(kin, dt)        # the step's state again: the commit accepts it
         t1 = time.perf_counter()
