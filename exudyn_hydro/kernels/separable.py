@@ -3,8 +3,8 @@
 The full-film balance A p = b (Poiseuille conductances g1 across the faces along the
 periodic index i, g2 across those along j; reynolds.linear_source) is symmetric positive
 definite on the free cells. Where the gap varies along i only (an aligned journal, an
-untilted thrust runner) and the viscosity varies along j at most, the conductances
-factor as
+untilted thrust runner) and the viscosity field is a product of a profile along i and
+one along j, the conductances factor as
 g1[i, j] = G1[i] a[j] and g2[i, j] = Gz[i] b[j], with a, b fixed by the grid, and
 
     M = T1 (x) diag(a) + diag(Gz) (x) Lb
@@ -17,7 +17,7 @@ columns j fixed at every i (a circumferential groove) and rows i fixed at every 
 (a full-length axial groove) are left out of the modes exactly; the rims of the
 remaining supply features (feed holes, partial grooves: their cells next to a free cell)
 enter by the capacitance matrix C = E^T M^-1 E of those cells, so that the
-preconditioner is the exact inverse of M restricted to the free cells. A tilt, or a viscosity that varies along i, makes A
+preconditioner is the exact inverse of M restricted to the free cells. A tilt, or a viscosity field of another form, makes A
 differ from M; conjugate gradients then take a few more iterations, each one operator
 product and one preconditioner application.
 
