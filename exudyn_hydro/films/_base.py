@@ -23,10 +23,14 @@ FREEZE_MAX_AGE = 50
 #: (quadratic) to 2.1 / - / 2.1 / 3.0 / 6.9.
 CUBIC_GATE = 3.0
 #: Default of ``FilmHistory.direct``: off. Direct Newton (kernels/direct.py) solves a
-#: 24x6 two-phase film along a whirl orbit in 0.62-0.76 of the multigrid's time, but the
-#: coarse V2 turbocharger run-up to 0.6 s took 234 s with it against 177 s without (run
-#: side by side; in the whirl 7.15 against 6.72 force calls, 2.25 against 1.87 Jacobians
-#: and 109 against 94 film solves per step); why is not known yet.
+#: 24x6 two-phase film along a whirl orbit in 0.62-0.76 of the multigrid's time, but it
+#: does not make the run-up faster. Used for every solve, it made the coarse V2
+#: turbocharger run-up to 0.6 s slower (234 s against 177 s side by side; in the whirl 7.15
+#: against 6.72 force calls, 2.25 against 1.87 Jacobians, 109 against 94 film solves per
+#: step): the cause was its held solves (the Jacobian's difference columns and Newton's
+#: chained evaluations, FilmHistory.hold_start) -- with those left to the iterative solver
+#: (as now) the counts are the iterative solver's to the digit, and the run took 166 s
+#: against 163 s (session 9, side by side).
 DIRECT_DEFAULT = False
 #: Default of ``FilmHistory.separable``: full-film solves (half-Sommerfeld, full Sommerfeld)
 #: by conjugate gradients with the separable preconditioner of kernels/separable.py on the
