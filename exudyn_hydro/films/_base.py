@@ -36,6 +36,9 @@ DIRECT_DEFAULT = False
 #: by conjugate gradients with the separable preconditioner of kernels/separable.py on the
 #: films it serves, instead of the line sweeps and multigrid.
 SEPARABLE_DEFAULT = True
+#: The separable solver's five arrays in the kernels' workspace tuple ``_mg`` (plan,
+#: cells, scratch: kernels/separable.py), between bsrc and the direct solver's scratch.
+_SEP_SLOTS = slice(13, 18)
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
 _QUADRATIC_MODELS = frozenset((C.Cavitation.TWO_PHASE, C.Cavitation.REYNOLDS,
                                C.Cavitation.JFO))
@@ -293,7 +296,7 @@ class FilmHistory:
         preconditioner (kernels/separable.py; SEPARABLE_DEFAULT), on films it serves: a
         full-film model whose supply features outside held rows and columns have at most
         separable.MAX_CAPACITANCE rim cells. False: the line sweeps and multigrid."""
-        return self._mg[13].shape[0] > 1
+        return self._mg[_SEP_SLOTS][0].shape[0] > 1
 
     @separable.setter
     def separable(self, on):
@@ -302,7 +305,9 @@ class FilmHistory:
 
     def _use_separable(self):
         arrays = self._sep if (self._separable and self._sep is not None) else SEP.dummy()
-        self._mg = self._mg[:13] + tuple(arrays) + self._mg[18:]
+        mg = list(self._mg)
+        mg[_SEP_SLOTS] = arrays
+        self._mg = tuple(mg)
         if self.separable:
             self._ext[1] = 0.0      # no frozen multigrid operator while it serves
             self._frozen = None

@@ -41,7 +41,7 @@ work (9 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vec
     direction, [6] operator product, [7] mode-space scratch, [8, m, k] capacitance
     weights; [9 + m] the mode systems' inverse columns at distinct row m.
 vec (8, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
-    scalars (two rows), capacitance values and weights, one n2 scratch row.
+    scalars (two rows), capacitance values and weights, one mode-length scratch row.
 chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
 """
 import numpy as np
@@ -186,6 +186,26 @@ def _mode_solve(X, n1, nm, work, vec):
 
 
 @jit
+def _row_dot(x, y, start, stop):
+    """Sum of x[k] * y[k] for k in [start, stop), in four partial sums (latency)."""
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    k = start
+    while k + 3 < stop:
+        s0 += x[k] * y[k]
+        s1 += x[k + 1] * y[k + 1]
+        s2 += x[k + 2] * y[k + 2]
+        s3 += x[k + 3] * y[k + 3]
+        k += 4
+    while k < stop:
+        s0 += x[k] * y[k]
+        k += 1
+    return (s0 + s1) + (s2 + s3)
+
+
+@jit
 def _fit(g, w, i, n):
     """sum_j g[i, j] w[j] / sum_j w[j]^2 over j < n: the least-squares factor of line i."""
     s = 0.0
@@ -270,7 +290,7 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
         for k in range(nm):
             dd = 1.0 if held else G1[i] + G1[ip] + lam[k] * Gz[i]
             if last:
-                dd -= alpha * beta / (-(1.0 if fix0 else G1[0] + G1[1] + lam[k] * Gz[0]))
+                dd -= s0[k] * beta          # alpha beta / gamma
             piv = dd - li * cp[i - 1, k]
             if not piv > 0.0:
                 return False
@@ -297,29 +317,21 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
         for k in range(nm):
             X[im, k] = 1.0
         _mode_solve(X, n1, nm, work, vec)
-    # C[c, d] = sum_k V[j_c, k] V[j_d, k] Tinv_k[i_c, i_d] (upper triangle, d >= c)
+    # C[c, d] = sum_k V[j_c, k] Tinv_k[i_c, i_d] V[j_d, k] (upper triangle, d >= c), as
+    # u . V[j_d] with u = V[j_c] * Tinv[i_c] of d's row (cells come sorted by row)
+    u = vec[7]
     for c in range(ns):
         ic = cells[1 + c, 0]
         jc = cells[1 + c, 1]
+        m_u = -1
         for d in range(c, ns):
-            jd = cells[1 + d, 1]
-            X = work[9 + cells[1 + d, 2]]
-            # four partial sums: a single chain of dependent additions is latency-bound
-            s0 = 0.0
-            s1 = 0.0
-            s2 = 0.0
-            s3 = 0.0
-            k = 0
-            while k + 3 < nm:
-                s0 += basis[jc, k] * basis[jd, k] * X[ic, k]
-                s1 += basis[jc, k + 1] * basis[jd, k + 1] * X[ic, k + 1]
-                s2 += basis[jc, k + 2] * basis[jd, k + 2] * X[ic, k + 2]
-                s3 += basis[jc, k + 3] * basis[jd, k + 3] * X[ic, k + 3]
-                k += 4
-            while k < nm:
-                s0 += basis[jc, k] * basis[jd, k] * X[ic, k]
-                k += 1
-            chol[c, d] = (s0 + s1) + (s2 + s3)
+            m = cells[1 + d, 2]
+            if m != m_u:
+                X = work[9 + m]
+                for k in range(nm):
+                    u[k] = basis[jc, k] * X[ic, k]
+                m_u = m
+            chol[c, d] = _row_dot(u, basis[cells[1 + d, 1]], 0, nm)
     # C = U^T U, right-looking by rows (the updates run along contiguous rows)
     for c in range(ns):
         dg = chol[c, c]
@@ -335,26 +347,6 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
             for q in range(d, ns):
                 chol[d, q] -= u * chol[c, q]
     return True
-
-
-@jit
-def _row_dot(x, y, start, stop):
-    """Sum of x[k] * y[k] for k in [start, stop), in four partial sums (latency)."""
-    s0 = 0.0
-    s1 = 0.0
-    s2 = 0.0
-    s3 = 0.0
-    k = start
-    while k + 3 < stop:
-        s0 += x[k] * y[k]
-        s1 += x[k + 1] * y[k + 1]
-        s2 += x[k + 2] * y[k + 2]
-        s3 += x[k + 3] * y[k + 3]
-        k += 4
-    while k < stop:
-        s0 += x[k] * y[k]
-        k += 1
-    return (s0 + s1) + (s2 + s3)
 
 
 @jit
@@ -447,24 +439,12 @@ def _residual(p, b, g1, g2, fixed, R):
 
 @jit
 def _dot(x, y):
-    """Sum of x * y over the field, in four partial sums (latency)."""
+    """Sum of x * y over the field."""
     n1, n2 = x.shape
-    s0 = 0.0
-    s1 = 0.0
-    s2 = 0.0
-    s3 = 0.0
+    s = 0.0
     for i in range(n1):
-        j = 0
-        while j + 3 < n2:
-            s0 += x[i, j] * y[i, j]
-            s1 += x[i, j + 1] * y[i, j + 1]
-            s2 += x[i, j + 2] * y[i, j + 2]
-            s3 += x[i, j + 3] * y[i, j + 3]
-            j += 4
-        while j < n2:
-            s0 += x[i, j] * y[i, j]
-            j += 1
-    return (s0 + s1) + (s2 + s3)
+        s += _row_dot(x[i], y[i], 0, n2)
+    return s
 
 
 @jit
