@@ -187,38 +187,48 @@ def test_offered_only_where_it_serves():
     assert r.converged
 
 
-def test_preconditioner_reused_within_a_step_and_dropped_at_commit():
-    """The first solve of a step factors the preconditioner, a later solve of the step at a
-    nearby state reuses it (same loads as a fresh factoring, to the tolerance), a commit
-    drops it, so that a film restored from a checkpoint repeats the next solve exactly."""
+def test_preconditioner_kept_while_it_fits_and_checkpointed():
+    """A factored preconditioner serves later solves, across commits, while the fitted
+    conductance profiles stay within separable.FIT (same loads as a fresh factoring, to
+    the tolerance); a state that no longer fits factors its own; a checkpoint keeps it,
+    so that a restored film repeats the next solve bit for bit."""
     f = _grooved_film(n1=64, n2=16)
     f.tolerance = 1e-9
-    e, whirl, dt = 6e-6, 1000.0, 1e-4
+    e, whirl, dt = 6e-6, 1000.0, 1e-6          # 1e-3 rad of the orbit per step
 
     def kin(t, d=0.0):
         return f.kinematics(ex=e * math.cos(whirl * t) + d, ey=e * math.sin(whirl * t),
                             vx=-e * whirl * math.sin(whirl * t), phi_x=1e-4,
                             vy=e * whirl * math.cos(whirl * t), omega_journal=2000.0)
-    for k in range(5):
-        f.solve_kin(kin(k * dt), dt)
-        f.commit()
     assert f._ext[1] == 0.0
-    f.solve_kin(kin(5 * dt), dt)
+    f.solve_kin(kin(0.0), dt)
     assert f._ext[1] == 1.0
     factors = f._sep[2][:3].copy()
-    reused = f.solve_kin(kin(5 * dt, 1e-9), dt)[:4].copy()
+    f.commit()
+    for k in range(1, 5):
+        f.solve_kin(kin(k * dt), dt)
+        f.commit()
+    assert f._ext[1] == 1.0
     assert np.array_equal(f._sep[2][:3], factors)     # not factored again
+    reused = f.solve_kin(kin(5 * dt, 1e-9), dt)[:4].copy()
     g = _grooved_film(n1=64, n2=16)
     g.tolerance = 1e-9
-    g.set_state(f.get_state())
+    state = f.get_state()
+    assert state["preconditioner"] is not None
+    del state["preconditioner"]
+    g.set_state(state)
+    assert g._ext[1] == 0.0
     fresh = g.solve_kin(kin(5 * dt, 1e-9), dt)[:4]      # factors at this state
+    assert not np.array_equal(g._sep[2][:3], factors)
     assert np.abs(reused - fresh).max() < 1e-7 * np.abs(fresh[:2]).max()
     f.commit()
-    assert f._ext[1] == 0.0
     h = _grooved_film(n1=64, n2=16)
     h.tolerance = 1e-9
     h.set_state(f.get_state())
     assert np.array_equal(f.solve_kin(kin(6 * dt), dt), h.solve_kin(kin(6 * dt), dt))
+    # a jump of the state (eccentricity 0.4 -> 0.7) no longer fits: factored anew
+    f.solve_kin(kin(6 * dt, 4.5e-6), dt)
+    assert f._ext[1] == 1.0 and not np.array_equal(f._sep[2][:3], factors)
 
 
 def test_planning_leaves_the_last_solve_in_place():

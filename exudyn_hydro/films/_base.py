@@ -9,6 +9,7 @@ from ..kernels import multigrid as MG
 from ..kernels import direct as DIRECT
 from ..kernels import separable as SEP
 from ..kernels.film_solve import build_full_film_operator, third_difference
+from ..kernels.extrapolation import extrapolation_weights as _lagrange
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
 #: slowed down (its state drifts from the current one).
@@ -56,40 +57,10 @@ class FilmConvergenceError(RuntimeError):
 
 def extrapolation_weights(order, n_commits, dt, h1, h2, h3=float("inf")):
     """(c1, c2, c3) of the warm start
-    p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2) + c3 (p_n-2 - p_n-3).
-
-    Lagrange extrapolation to t_n + dt from the accepted fields at t_n, t_n - h1,
-    t_n - h1 - h2 and t_n - h1 - h2 - h3 (s) of the given polynomial order (3, 2, 1, or 0:
-    none), lowered to what the history holds and to where neighbouring steps differ by at
-    most a factor 2; none where a step is infinite (steady) or where dt is more than twice
-    the last step (a guess, not an extrapolation). Equal steps: (1, 0, 0) at order 1,
-    (2, -1, 0) at order 2, (3, -3, 1) at order 3.
-    """
-    inf = float("inf")
-    order = min(order, n_commits - 1)
-    if order < 1 or dt == inf or h1 == inf or dt > 2.0 * h1:
-        return 0.0, 0.0, 0.0
-    steps = [h1]
-    for h in (h2, h3)[:order - 1]:
-        if h == inf or h > 2.0 * steps[-1] or steps[-1] > 2.0 * h:
-            break
-        steps.append(h)
-    # nodes relative to t_n, evaluated at dt
-    tau = [0.0]
-    for h in steps:
-        tau.append(tau[-1] - h)
-    L = []
-    for k, tk in enumerate(tau):
-        w = 1.0
-        for m, tm in enumerate(tau):
-            if m != k:
-                w *= (dt - tm) / (tk - tm)
-        L.append(w)
-    L += [0.0] * (4 - len(L))
-    c3 = -L[3]
-    c2 = c3 - L[2]
-    c1 = c2 - L[1]
-    return c1, c2, c3
+    p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2) + c3 (p_n-2 - p_n-3): Lagrange
+    extrapolation to t_n + dt from the accepted fields at t_n, t_n - h1, t_n - h1 - h2
+    and t_n - h1 - h2 - h3 (s); see kernels/extrapolation.py."""
+    return _lagrange(int(order), int(n_commits), float(dt), float(h1), float(h2), float(h3))
 
 
 class FilmHistory:
@@ -250,20 +221,20 @@ class FilmHistory:
             self._F[:] = self._F_hold
             self._ext[3] = 1.0
         self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
-        self._dt_trial = dt
+        self._dt_trial = float(dt)
         order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
             order = 2
         # the weights depend on the history only through commits (which clear the key),
-        # so the solves of one time step compute them once (~30 us of Python each)
+        # so the solves of one time step compute them once
         key = (order, dt)
         if key == self._ext_key:
             return
         self._ext_key = key
         ext = self._ext
-        ext[0], ext[2], ext[4] = extrapolation_weights(
-            order, self._n_commits, dt, self._dt_accepted, self._dt_before,
-            self._dt_before2)
+        ext[0], ext[2], ext[4] = _lagrange(order, self._n_commits, float(dt),
+                                           self._dt_accepted, self._dt_before,
+                                           self._dt_before2)
         # two-phase: the linear weight dt / h1 for the cells not filled throughout
         # (_warm_start); it exists wherever a higher order does (ext[0] != 0)
         ext[5] = 0.0
@@ -362,9 +333,12 @@ class FilmHistory:
         """Rebuild the frozen full-film operator from the accepted state when it is due."""
         if self.model not in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
             return
-        if not self.freeze or self.separable:
-            # the separable solver factors its preconditioner at the first solve of each
-            # time step (kernels/film_solve.py): a commit drops it
+        if self.separable:
+            # the separable solver's preconditioner serves the following steps too, while
+            # it fits their conductances (kernels/film_solve.py); get_state keeps it
+            self._frozen = None
+            return
+        if not self.freeze:
             self._ext[1] = 0.0
             self._frozen = None
             return
@@ -427,8 +401,16 @@ class FilmHistory:
                 "third_difference": self._third,
                 "n_commits": self._n_commits,
                 "operator": self._operator_state(),
+                "preconditioner": self._preconditioner_state(),
                 # the factors the last commit kept start the next solves (direct.py)
                 "direct_factors": self._dw[1].copy() if self._dw.shape[0] > 1 else None}
+
+    def _preconditioner_state(self):
+        """Copy of the separable solver's factored preconditioner (None if it has none):
+        a resumed run then iterates as the uninterrupted one."""
+        if not self.separable or self._ext[1] == 0.0:
+            return None
+        return [a.copy() for a in self._mg[_SEP_SLOTS][2:]]
 
     def _operator_state(self):
         """Copy of the frozen full-film operator (None if there is none): a resumed run
@@ -461,6 +443,13 @@ class FilmHistory:
         self.release_start()
         self._ext[1] = 0.0
         self._frozen = None
+        pre = state.get("preconditioner")
+        if pre is not None and self.separable:
+            arrays = self._mg[_SEP_SLOTS][2:]
+            if all(np.shape(a) == np.shape(b) for a, b in zip(pre, arrays)):
+                for a, b in zip(pre, arrays):
+                    b[...] = a
+                self._ext[1] = 1.0
         if op is not None:
             self._restore_operator(op)
             self._frozen = self._copy_operator()

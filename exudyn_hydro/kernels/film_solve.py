@@ -283,9 +283,9 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     (separable.py; sb of shape (1, 1): the film is not served). Full-film solves of films it
     serves go by it first; one that does not converge in separable.MAX_ITER goes on to the
     line-multigrid solver, restarted from the warm start. Its preconditioner is factored
-    by the first solve after a commit (ext[1] <- 1) and serves the time step's later
-    solves while its fits hold (separable.fits) and they converge in
-    separable.FROZEN_MAX_ITER; else the solve factors its own.
+    by a solve that finds none (ext[1] == 0; ext[1] <- 1) and serves the later solves,
+    of this time step and the following ones, while its fits hold (separable.fits) and
+    they converge in separable.FROZEN_MAX_ITER; else the solve factors its own.
     ext[1] != 0 (films the separable solver does not serve): the full-film line factors
     and multigrid hierarchy in the workspace were frozen at the last accepted state
     (build_full_film_operator) and serve as they are; a solve that has to build its own
@@ -319,6 +319,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     max_iter = int(prm[12])
     Fb_lo = prm[14]
     Fb_hi = prm[15]
+    done = False        # a full-film solve converged by the separable CG
     if model == MODEL_TWO_PHASE:
         omega = prm[9]
         total = 0.0
@@ -365,15 +366,14 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                               prm[10], prm[8], tol, max_iter, T, w1, w2, stats, Li, Si,
                               Lj, m1, m2, off, first, ratio, A, wl, wm, R)
     else:
-        done = False
         used = 0.0
         if sb.shape[0] > 1:
             linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                           F_acc, inv_dt, fixed, bsrc)
             lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
             if ext[1] != 0.0 and SEP.fits(g1, g2, sb, sv):
-                # the preconditioner of an earlier solve of this time step (the first
-                # factors it; FilmHistory.commit drops it), while its fits still hold
+                # the preconditioner of an earlier solve (of this step or an earlier
+                # one), while its fits still hold
                 flim = SEP.FROZEN_MAX_ITER if SEP.FROZEN_MAX_ITER < lim else lim
                 done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, flim,
                                  stats)
@@ -422,10 +422,15 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         stats[0] = used
     p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
     full_film = model != MODEL_TWO_PHASE and model != MODEL_REYNOLDS and model != MODEL_JFO
+    balances = R
     if full_film:
-        # F = 1: the cell balances are the linear residual A p - b
-        linear_residual_field(p, bsrc, g1, g2, fixed, R)
+        # F = 1: the cell balances are the linear residual A p - b, which a converged
+        # conjugate-gradient solve leaves in its workspace
+        if done:
+            balances = sw[3]
+        else:
+            linear_residual_field(p, bsrc, g1, g2, fixed, R)
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, p_skip, supply_out, flows, R, full_film)
+               inv_dt, fixed, p_skip, supply_out, flows, balances, full_film)
     stats[2] = flows[4]
 

@@ -120,10 +120,13 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
     # keeps every division of a written-out product)
     k1 = rho / 12.0 * dz / dx
     k2 = rho / 12.0 * dx / dz
-    k2e = 2.0 * k2                      # edge faces are half a cell from the centre
     kc = rho * u_mean * dz
     area = rho * dx * dz
     lobed = e_p != 0.0
+    z_lo = -0.5 * L                      # first and last axial face
+    z_hi = -0.5 * L + n2 * dz
+    zc_lo = z_lo + 0.5 * dz              # first and last cell centre
+    zc_hi = -0.5 * L + (n2 - 1) * dz + 0.5 * dz
     for i in range(n1):
         th_c = (i + 0.5) * dth
         th_f = i * dth
@@ -140,35 +143,52 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
         h1 = -kin[3] * cc + kin[2] * sc
         f0 = kin[0] * cf + kin[1] * sf            # journal offset towards the face angle
         f1 = kin[3] * cf - kin[2] * sf
-        for j in range(n2 + 1):
-            z_f = -0.5 * L + j * dz
-            # axial face j-1/2 (j = 0 and n2 are the edges, half a cell away)
-            hz = h0 + z_f * h1
+        # every gap of this angle is linear in z: its smallest value is at an end of the
+        # axial range (so that the loops below carry no reduction and vectorise)
+        for hz in (h0 + z_lo * h1, h0 + z_hi * h1, h0 + zc_lo * h1, h0 + zc_hi * h1,
+                   clm - (f0 + zc_lo * f1), clm - (f0 + zc_hi * f1)):
             hmin = hz if hz < hmin else hmin
+        if lobed:
+            for hz in (clp - (f0 + zc_lo * f1), clp - (f0 + zc_hi * f1)):
+                hmin = hz if hz < hmin else hmin
+        # axial faces j - 1/2 (j = 0 and n2 are the edges, half a cell away)
+        g2i = g2[i]
+        fl2i = fl2[i]
+        for j in range(n2 + 1):
+            hz = h0 + (-0.5 * L + j * dz) * h1
             hz = hz if hz > hf else hf
-            g2[i, j] = (k2e if (j == 0 or j == n2) else k2) * hz * hz * hz * fl2[i, j]
+            g2i[j] = k2 * hz * hz * hz * fl2i[j]
             c2[i, j] = 0.0
-            if j == n2:
-                break
-            z_c = z_f + 0.5 * dz
+        g2i[0] *= 2.0
+        g2i[n2] *= 2.0
+        # cells
+        hi_ = h[i]
+        hdi = hdot[i]
+        ai = a_st[i]
+        for j in range(n2):
+            z_c = -0.5 * L + j * dz + 0.5 * dz
             hc = h0 + z_c * h1
-            hmin = hc if hc < hmin else hmin
-            h[i, j] = hc if hc > hf else hf
-            hdot[i, j] = hd0 + z_c * hd1
-            a_st[i, j] = area
-            # circumferential face i-1/2
-            ef_ = f0 + z_c * f1
-            hm = clm - ef_
-            hmin = hm if hm < hmin else hmin
-            hm = hm if hm > hf else hf
-            if lobed:
+            hi_[j] = hc if hc > hf else hf
+            hdi[j] = hd0 + z_c * hd1
+            ai[j] = area
+        # circumferential faces i - 1/2
+        g1i = g1[i]
+        c1i = c1[i]
+        fl1i = fl1[i]
+        if lobed:
+            for j in range(n2):
+                ef_ = f0 + (-0.5 * L + j * dz + 0.5 * dz) * f1
+                hm = clm - ef_
+                hm = hm if hm > hf else hf
                 hp = clp - ef_
-                hmin = hp if hp < hmin else hmin
                 hp = hp if hp > hf else hf
                 h3, hu = _step_face(hm, hp)
-            else:
-                h3 = hm * hm * hm
-                hu = hm
-            g1[i, j] = k1 * h3 * fl1[i, j]
-            c1[i, j] = kc * hu
+                g1i[j] = k1 * h3 * fl1i[j]
+                c1i[j] = kc * hu
+        else:
+            for j in range(n2):
+                hm = clm - (f0 + (-0.5 * L + j * dz + 0.5 * dz) * f1)
+                hm = hm if hm > hf else hf
+                g1i[j] = k1 * hm * hm * hm * fl1i[j]
+                c1i[j] = kc * hm
     return hmin

@@ -24,24 +24,28 @@ product and one preconditioner application.
 ``plan`` (Python, at film set-up and when the temperature is set) fits a and b to
 reference conductances of the grid and finds the modes and capacitance cells; ``factor``
 builds the state's part (G1, Gz fitted to the actual conductances, the mode factors, the
-capacitance matrix; film_solve.solve_film calls it at the first solve of a time step and
-when ``fits`` fails); ``solve`` iterates.
+capacitance matrix; film_solve.solve_film calls it when there is none or ``fits`` fails);
+``solve`` iterates.
 Units: conductances kg/(s Pa), pressures Pa, residuals kg/s.
 
 Array layout (allocated by ``allocate``; kernels allocate nothing):
-basis (2 n2 + 3, n2 + 1): [0:n2, 0:nm] the modes V[j, k] (zero rows at fixed columns);
-    [n2, k] lambda_k; [n2, n2] nm; [n2 + 1, j] a[j]; [n2 + 2, j] b[j] (faces 0 .. n2);
-    [n2 + 3 + k, j] the transpose V[j, k] (so that both transforms run along contiguous
-    rows as vector updates, not as reductions, which without fastmath are latency-bound).
+basis (basis_rows(n1, n2, nm), n2 + 1): [0, k] lambda_k, [0, n2] nm; [1, j] a[j];
+    [2, j] b[j] (faces 0 .. n2); from row 3 on, read as one contiguous vector (offset _V_ROW):
+    the modes V (n2, nm) (zero rows at held columns), their transpose VT (nm, n2), vmax[k]
+    = max_j |V[j, k]|, and ONES (n1, nm), the mode transform of the free cells' indicator
+    -- contiguous blocks, so that both transforms are BLAS products (np.dot).
 cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacitance
     cell c, m its row's index among the nd distinct rows; [1 + ns + m, 0] that row's i;
     [1 + ns + nd + i, 0] 1 if row i is held at every free j.
 work (9 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vector of
     the mode systems ([i, k]); [3] residual, [4] preconditioned residual, [5] search
-    direction, [6] operator product, [7] mode-space scratch, [8, m, k] capacitance
-    weights; [9 + m] the mode systems' inverse columns at distinct row m.
-vec (8, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
-    scalars (two rows), capacitance values and weights, one mode-length scratch row.
+    direction, [6] operator product, [7] mode-space field (read as a contiguous (n1, nm) array),
+    [8, m, k] capacitance weights; [9 + m] the mode systems' inverse columns at distinct
+    row m.
+vec (9, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
+    scalars (two rows), capacitance values and weights, one mode-length scratch row;
+    [8, 0] the bound on ||M^-1|| (max norm, Pa s/kg) of the last ``factor`` (-1: not
+    computed yet; ``inverse_norm``).
 chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
 """
 import numpy as np
@@ -55,10 +59,11 @@ MAX_CAPACITANCE = 96
 #: Conjugate-gradient iterations before a solve gives up (the caller then falls back to
 #: the line-multigrid solver); warm-started solves take 1-4.
 MAX_ITER = 40
-#: A solve reuses the preconditioner factored by an earlier solve of its time step
-#: (film_solve.solve_film) while the fitted G1, Gz of its conductances are within FIT of
-#: that solve's, for at most FROZEN_MAX_ITER iterations; else it factors its own.
-#: Trial states of one step differ by ~1e-3; steps of 0.1 rad of a whirl orbit by ~0.15.
+#: A solve reuses the preconditioner factored by an earlier solve -- of its time step or
+#: of an earlier one (film_solve.solve_film; FilmHistory keeps it across commits and in
+#: checkpoints) -- while the fitted G1, Gz of its conductances are within FIT of that
+#: solve's, for at most FROZEN_MAX_ITER iterations; else it factors its own. Trial
+#: states of one step differ by ~1e-3; steps of 0.1 rad of a whirl orbit by ~0.15.
 FIT = 0.02
 FROZEN_MAX_ITER = 10
 #: A solve also stops when the next update as the preconditioned residual estimates it
@@ -129,13 +134,16 @@ def plan(g1_ref, g2_ref, fixed):
         if not row_held.any():
             return None
         lam = np.maximum(lam, 0.0)
-    basis = np.zeros((2 * n2 + 3, n2 + 1))
-    basis[free_cols, :nm] = s[:, None] * U
-    basis[n2 + 3:n2 + 3 + nm, :n2] = basis[:n2, :nm].T
-    basis[n2, :nm] = lam
-    basis[n2, n2] = nm
-    basis[n2 + 1, :n2] = a
-    basis[n2 + 2, :] = b
+    V = np.zeros((n2, nm))
+    V[free_cols] = s[:, None] * U
+    ones = (~held).astype(float) @ V
+    flat = np.concatenate([V.ravel(), V.T.ravel(), np.abs(V).max(axis=0), ones.ravel()])
+    basis = np.zeros((basis_rows(n1, n2, nm), n2 + 1))
+    basis[3:].reshape(-1)[:flat.size] = flat
+    basis[0, :nm] = lam
+    basis[0, n2] = nm
+    basis[1, :n2] = a
+    basis[2, :] = b
     rows = np.unique(ci)
     nd = rows.size
     cells = np.zeros((1 + ci.size + nd + n1, 3), dtype=np.int64)
@@ -148,10 +156,15 @@ def plan(g1_ref, g2_ref, fixed):
     return basis, cells
 
 
+def basis_rows(n1, n2, nm):
+    """Rows of the basis array of an n1 x n2 film with nm modes (layout above)."""
+    return 3 + -(-(nm * (2 * n2 + 1 + n1)) // (n2 + 1))
+
+
 def allocate(n1, n2, cells):
     """Scratch (work, vec, chol) of ``factor`` / ``solve`` for a plan's cells."""
     ns, nd = int(cells[0, 0]), int(cells[0, 1])
-    return (np.zeros((9 + nd, n1, n2)), np.zeros((8, max(n1, n2, ns, 1))),
+    return (np.zeros((9 + nd, n1, n2)), np.zeros((9, max(n1, n2, ns, 1))),
             np.zeros((max(ns, 1), max(ns, 1))))
 
 
@@ -159,6 +172,11 @@ def dummy():
     """Arguments that mark a film the solver does not serve."""
     return (np.zeros((1, 1)), np.zeros((1, 3), dtype=np.int64), np.zeros((1, 1, 1)),
             np.zeros((1, 1)), np.zeros((1, 1)))
+
+
+#: Offsets into the basis array read as one vector (layout above); numba without its
+#: runtime cannot return views, so every kernel takes its own.
+_V_ROW = 3
 
 
 @jit
@@ -221,8 +239,8 @@ def fits(g1, g2, basis, vec):
     """True if the conductances' fitted G1, Gz are within FIT of those of the last
     ``factor`` (kept in vec[0], vec[1])."""
     n1, n2 = g1.shape
-    a = basis[n2 + 1]
-    b = basis[n2 + 2]
+    a = basis[1]
+    b = basis[2]
     for i in range(n1):
         g = _fit(g1, a, i, n2)
         if abs(g - vec[0, i]) > FIT * abs(vec[0, i]):
@@ -240,12 +258,15 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
     Returns False if the mode systems or the capacitance matrix are not positive
     definite (the caller then uses the line-multigrid solver)."""
     n1, n2 = g1.shape
-    nm = int(basis[n2, n2])
+    nm = int(basis[0, n2])
+    flat = basis.reshape(basis.size)
+    o = _V_ROW * (n2 + 1)
+    V = flat[o:o + n2 * nm].reshape((n2, nm))
     ns = cells[0, 0]
     nd = cells[0, 1]
     rowfix = 1 + ns + nd
-    a = basis[n2 + 1]
-    b = basis[n2 + 2]
+    a = basis[1]
+    b = basis[2]
     G1 = vec[0]
     Gz = vec[1]
     # least-squares fits g1[i, j] ~ G1[i] a[j], g2[i, j] ~ Gz[i] b[j] (a = 0 on held
@@ -255,7 +276,7 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
         Gz[i] = _fit(g2, b, i, n2 + 1)
     # mode systems: row i couples to i-1 by -G1[i] and to i+1 by -G1[i+1]; held rows are
     # identity rows (their right-hand side is zero, so the couplings into them do not act)
-    lam = basis[n2]
+    lam = basis[0]
     ib = work[0]
     cp = work[1]
     z = work[2]
@@ -305,106 +326,162 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
         if den == 0.0:
             return False
         s1[k] = 1.0 / den
-    if ns == 0:
-        return True
-    # inverse columns of the mode systems at the distinct capacitance rows
+    if ns > 0:
+        # inverse columns of the mode systems at the distinct capacitance rows
+        for m in range(nd):
+            X = work[9 + m]
+            im = cells[1 + ns + m, 0]
+            for i in range(n1):
+                for k in range(nm):
+                    X[i, k] = 0.0
+            for k in range(nm):
+                X[im, k] = 1.0
+            _mode_solve(X, n1, nm, work, vec)
+        # C[c, d] = sum_k V[j_c, k] Tinv_k[i_c, i_d] V[j_d, k] (upper triangle, d >= c),
+        # as u . V[j_d] with u = V[j_c] * Tinv[i_c] of d's row (cells come sorted by row)
+        u = vec[7]
+        for c in range(ns):
+            ic = cells[1 + c, 0]
+            jc = cells[1 + c, 1]
+            m_u = -1
+            for d in range(c, ns):
+                m = cells[1 + d, 2]
+                if m != m_u:
+                    X = work[9 + m]
+                    for k in range(nm):
+                        u[k] = V[jc, k] * X[ic, k]
+                    m_u = m
+                chol[c, d] = _row_dot(u, V[cells[1 + d, 1]], 0, nm)
+        # C = U^T U, right-looking by rows (the updates run along contiguous rows)
+        for c in range(ns):
+            dg = chol[c, c]
+            if not dg > 0.0:
+                return False
+            dg = np.sqrt(dg)
+            chol[c, c] = dg
+            inv = 1.0 / dg
+            for d in range(c + 1, ns):
+                chol[c, d] *= inv
+            for d in range(c + 1, ns):
+                u = chol[c, d]
+                for q in range(d, ns):
+                    chol[d, q] -= u * chol[c, q]
+    vec[8, 0] = -1.0     # ||M^-1|| not known yet (inverse_norm, when a solve needs it)
+    return True
+
+
+@jit
+def inverse_norm(basis, cells, work, vec, chol, n1):
+    """Bound on ||M^-1|| in the max norm (Pa s/kg) for the last ``factor``, kept in
+    vec[8, 0] (computed at the first call after a factor). M restricted to the free cells
+    is an M-matrix (positive diagonal, non-positive couplings, diagonally dominant with
+    held or open neighbours), so its inverse is non-negative and the norm is
+    max(M^-1 1), bounded from the modes by |sum_k V[j, k] X[i, k]| <= sum_k vmax[k]
+    |X[i, k]| without the back transform. Uses work[7] as scratch."""
+    if vec[8, 0] >= 0.0:
+        return vec[8, 0]
+    n2 = basis.shape[1] - 1
+    nm = int(basis[0, n2])
+    flat = basis.reshape(basis.size)
+    o = _V_ROW * (n2 + 1)
+    V = flat[o:o + n2 * nm].reshape((n2, nm))
+    o += 2 * n2 * nm
+    vmax = flat[o:o + nm]
+    ones = flat[o + nm:o + nm + n1 * nm].reshape((n1, nm))
+    W7 = work[7]
+    X = W7.reshape(W7.size)[:n1 * nm].reshape((n1, nm))
+    for i in range(n1):
+        for k in range(nm):
+            X[i, k] = ones[i, k]
+    _mode_solve(X, n1, nm, work, vec)
+    if cells[0, 0] > 0:
+        _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
+    big = 0.0
+    for i in range(n1):
+        t = 0.0
+        for k in range(nm):
+            t += vmax[k] * abs(X[i, k])
+        big = t if t > big else big
+    vec[8, 0] = big
+    return big
+
+
+@jit
+def _capacitance_correct(X, V, n1, nm, cells, work, vec, chol):
+    """Turn the mode-space field X of M^-1 r into that of the free-cell inverse: X -=
+    Tinv E w with C w = (V X) at the capacitance cells, which brings them to zero (the
+    supply rims held)."""
+    ns = cells[0, 0]
+    nd = cells[0, 1]
+    y = vec[5]
+    w = vec[6]
+    for c in range(ns):
+        y[c] = _row_dot(V[cells[1 + c, 1]], X[cells[1 + c, 0]], 0, nm)
+    for c in range(ns):          # C w = y: U^T v = y (in y), then U w = v
+        y[c] /= chol[c, c]
+        v = y[c]
+        for q in range(c + 1, ns):
+            y[q] -= chol[c, q] * v
+    for c in range(ns - 1, -1, -1):
+        w[c] = (y[c] - _row_dot(chol[c], w, c + 1, ns)) / chol[c, c]
+    W = work[8]
     for m in range(nd):
-        X = work[9 + m]
-        im = cells[1 + ns + m, 0]
+        for k in range(nm):
+            W[m, k] = 0.0
+    for c in range(ns):
+        m = cells[1 + c, 2]
+        wc = w[c]
+        jc = cells[1 + c, 1]
+        for k in range(nm):
+            W[m, k] += V[jc, k] * wc
+    for m in range(nd):
+        T = work[9 + m]
         for i in range(n1):
             for k in range(nm):
-                X[i, k] = 0.0
-        for k in range(nm):
-            X[im, k] = 1.0
-        _mode_solve(X, n1, nm, work, vec)
-    # C[c, d] = sum_k V[j_c, k] Tinv_k[i_c, i_d] V[j_d, k] (upper triangle, d >= c), as
-    # u . V[j_d] with u = V[j_c] * Tinv[i_c] of d's row (cells come sorted by row)
-    u = vec[7]
-    for c in range(ns):
-        ic = cells[1 + c, 0]
-        jc = cells[1 + c, 1]
-        m_u = -1
-        for d in range(c, ns):
-            m = cells[1 + d, 2]
-            if m != m_u:
-                X = work[9 + m]
-                for k in range(nm):
-                    u[k] = basis[jc, k] * X[ic, k]
-                m_u = m
-            chol[c, d] = _row_dot(u, basis[cells[1 + d, 1]], 0, nm)
-    # C = U^T U, right-looking by rows (the updates run along contiguous rows)
-    for c in range(ns):
-        dg = chol[c, c]
-        if not dg > 0.0:
-            return False
-        dg = np.sqrt(dg)
-        chol[c, c] = dg
-        inv = 1.0 / dg
-        for d in range(c + 1, ns):
-            chol[c, d] *= inv
-        for d in range(c + 1, ns):
-            u = chol[c, d]
-            for q in range(d, ns):
-                chol[d, q] -= u * chol[c, q]
-    return True
+                X[i, k] -= T[i, k] * W[m, k]
 
 
 @jit
 def precondition(r, fixed, basis, cells, work, vec, chol, out):
     """out <- M^-1 r restricted to the free cells (zero on supply cells), M the separable
-    operator of the last ``factor``; r (kg/s), out (Pa)."""
+    operator of the last ``factor``; r (kg/s, zero on supply cells), out (Pa)."""
     n1, n2 = r.shape
-    nm = int(basis[n2, n2])
-    ns = cells[0, 0]
-    nd = cells[0, 1]
-    X = work[7]
+    nm = int(basis[0, n2])
+    flat = basis.reshape(basis.size)
+    o = _V_ROW * (n2 + 1)
+    V = flat[o:o + n2 * nm].reshape((n2, nm))
+    VT = flat[o + n2 * nm:o + 2 * n2 * nm].reshape((nm, n2))
+    W7 = work[7]
+    X = W7.reshape(W7.size)[:n1 * nm].reshape((n1, nm))
+    # the transforms as row updates (vector operations along contiguous rows of V, VT)
     for i in range(n1):
+        x = X[i]
         for k in range(nm):
-            X[i, k] = 0.0
+            x[k] = 0.0
+        ri = r[i]
         for j in range(n2):
-            rv = r[i, j]
-            if rv != 0.0 and fixed[i, j] < 0:
+            rv = ri[j]
+            if rv != 0.0:
+                v = V[j]
                 for k in range(nm):
-                    X[i, k] += basis[j, k] * rv
+                    x[k] += v[k] * rv
     _mode_solve(X, n1, nm, work, vec)
-    if ns > 0:
-        y = vec[5]
-        w = vec[6]
-        for c in range(ns):
-            y[c] = _row_dot(basis[cells[1 + c, 1]], X[cells[1 + c, 0]], 0, nm)
-        for c in range(ns):          # C w = y: U^T v = y (in y), then U w = v
-            y[c] /= chol[c, c]
-            v = y[c]
-            for q in range(c + 1, ns):
-                y[q] -= chol[c, q] * v
-        for c in range(ns - 1, -1, -1):
-            w[c] = (y[c] - _row_dot(chol[c], w, c + 1, ns)) / chol[c, c]
-        W = work[8]
-        for m in range(nd):
-            for k in range(nm):
-                W[m, k] = 0.0
-        for c in range(ns):
-            m = cells[1 + c, 2]
-            wc = w[c]
-            jc = cells[1 + c, 1]
-            for k in range(nm):
-                W[m, k] += basis[jc, k] * wc
-        for m in range(nd):
-            T = work[9 + m]
-            for i in range(n1):
-                for k in range(nm):
-                    X[i, k] -= T[i, k] * W[m, k]
+    if cells[0, 0] > 0:
+        _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
     for i in range(n1):
+        oi = out[i]
         for j in range(n2):
-            out[i, j] = 0.0
+            oi[j] = 0.0
+        x = X[i]
         for k in range(nm):
-            xv = X[i, k]
-            vt = basis[n2 + 3 + k]
+            xv = x[k]
+            vt = VT[k]
             for j in range(n2):
-                out[i, j] += vt[j] * xv
+                oi[j] += vt[j] * xv
+        fi = fixed[i]
         for j in range(n2):
-            if fixed[i, j] >= 0:
-                out[i, j] = 0.0
+            if fi[j] >= 0:
+                oi[j] = 0.0
 
 
 @jit
@@ -425,16 +502,6 @@ def _operator(d, g1, g2, fixed, q):
             if j < n2 - 1:
                 v -= g2[i, j + 1] * d[i, j + 1]
             q[i, j] = v
-
-
-@jit
-def _residual(p, b, g1, g2, fixed, R):
-    """R <- b - A p on the free cells (kg/s), 0 on supply cells."""
-    linear_residual_field(p, b, g1, g2, fixed, R)
-    n1, n2 = p.shape
-    for i in range(n1):
-        for j in range(n2):
-            R[i, j] = -R[i, j]
 
 
 @jit
@@ -463,19 +530,23 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
     """Conjugate gradients on A p = b from p as given (supply cells hold their values).
 
     Stops when the largest pressure update falls below ``tol`` times the field's span
-    (reynolds.pressure_span), the line-multigrid solver's test, or the next update as
-    the preconditioned residual M^-1 r estimates it below ESTIMATE_FACTOR times that
-    (exact where A = M: a separable film stops after the one iteration that solves it). stats[0] <- iterations,
+    (reynolds.pressure_span), the line-multigrid solver's test, or when the error left
+    is below ESTIMATE_FACTOR times that, as bounded by ||M^-1|| ||r|| (factor's bound:
+    one max over the residual, so that a separable film stops after the one iteration
+    that solves it) or estimated by the next update M^-1 r. stats[0] <- iterations,
     stats[1] <- last relative update (or its estimate), stats[3] <- 1 converged / 0 not.
-    Returns True if converged; False (also on a breakdown: a non-positive curvature, NaN)
-    leaves p at the last iterate and the caller restarts another solver.
+    Returns True if converged, work[3] then holding the residual A p - b (kg/s, zero on
+    supply cells); False (also on a breakdown: a non-positive curvature, NaN) leaves p
+    at the last iterate and the caller restarts another solver.
     """
     n1, n2 = p.shape
     R = work[3]
     Z = work[4]
     D = work[5]
     Q = work[6]
-    _residual(p, b, g1, g2, fixed, R)
+    # R = A p - b: the sign of reynolds.linear_residual_field, so that the film's mass
+    # balance can take it as it is
+    linear_residual_field(p, b, g1, g2, fixed, R)
     precondition(R, fixed, basis, cells, work, vec, chol, Z)
     for i in range(n1):
         for j in range(n2):
@@ -496,13 +567,17 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
             break
         alpha = rz / dq
         big = 0.0
+        rmax = 0.0
         for i in range(n1):
             for j in range(n2):
                 dp = alpha * D[i, j]
-                p[i, j] += dp
-                R[i, j] -= alpha * Q[i, j]
+                p[i, j] -= dp
+                rv = R[i, j] - alpha * Q[i, j]
+                R[i, j] = rv
                 dp = abs(dp)
                 big = dp if dp > big else big
+                rv = abs(rv)
+                rmax = rv if rv > rmax else rmax
         span = pressure_span(p, 1.0)
         rel = big / span
         if rel < tol:
@@ -511,7 +586,13 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
         if not rel == rel:
             break
         if it % TRUE_RESIDUAL_EVERY == 0:
-            _residual(p, b, g1, g2, fixed, R)
+            linear_residual_field(p, b, g1, g2, fixed, R)
+            rmax = _largest(R)
+        est = inverse_norm(basis, cells, work, vec, chol, n1) * rmax / span
+        if est < ESTIMATE_FACTOR * tol:
+            rel = est
+            ok = True
+            break
         precondition(R, fixed, basis, cells, work, vec, chol, Z)
         est = _largest(Z) / span
         if est < ESTIMATE_FACTOR * tol:

@@ -1,0 +1,56 @@
+"""Warm-start extrapolation in time: Lagrange weights on the accepted history.
+
+The trial field of a time step (film_solve._warm_start) is
+
+    p = p_n + c1 (p_n - p_n-1) + c2 (p_n-1 - p_n-2) + c3 (p_n-2 - p_n-3),
+
+the polynomial through the accepted fields at t_n, t_n - h1, t_n - h1 - h2 and
+t_n - h1 - h2 - h3 (s) evaluated at t_n + dt. A kernel rather than Python because every
+film computes it once per time step (Python: ~12 us, a tenth of a warm full-film solve).
+"""
+from .._jit import jit
+
+INF = float("inf")
+
+
+@jit
+def extrapolation_weights(order, n_commits, dt, h1, h2, h3):
+    """(c1, c2, c3) of the warm start of the given polynomial order (3, 2, 1, or 0: none),
+    lowered to what the history holds (n_commits accepted fields) and to where
+    neighbouring steps differ by at most a factor 2; none where a step is infinite
+    (steady) or where dt is more than twice the last step (a guess, not an
+    extrapolation). Steps dt, h1, h2, h3 in s. Equal steps: (1, 0, 0) at order 1,
+    (2, -1, 0) at order 2, (3, -3, 1) at order 3."""
+    order = min(order, n_commits - 1)
+    if order < 1 or dt == INF or h1 == INF or dt > 2.0 * h1:
+        return 0.0, 0.0, 0.0
+    # nodes t_k - t_n (tau[0] = 0) of the steps that qualify
+    t1 = -h1
+    t2 = 0.0
+    t3 = 0.0
+    n = 1
+    if order >= 2 and h2 != INF and not (h2 > 2.0 * h1 or h1 > 2.0 * h2):
+        t2 = t1 - h2
+        n = 2
+        if order >= 3 and h3 != INF and not (h3 > 2.0 * h2 or h2 > 2.0 * h3):
+            t3 = t2 - h3
+            n = 3
+    tau = (0.0, t1, t2, t3)
+    L1 = 0.0
+    L2 = 0.0
+    L3 = 0.0
+    for k in range(1, n + 1):
+        w = 1.0
+        for m in range(n + 1):
+            if m != k:
+                w *= (dt - tau[m]) / (tau[k] - tau[m])
+        if k == 1:
+            L1 = w
+        elif k == 2:
+            L2 = w
+        else:
+            L3 = w
+    c3 = -L3
+    c2 = c3 - L2
+    c1 = c2 - L1
+    return c1, c2, c3
