@@ -77,6 +77,21 @@ def test_preconditioner_is_the_inverse_of_the_free_cell_system():
     assert np.all(out[f._fixed >= 0] == 0.0)
 
 
+def test_inverse_norm_bounds_the_free_cell_inverse():
+    """The stopping bound ||M^-1|| (max norm) is max(A^-1 1) of the free-cell system (an
+    M-matrix, so its inverse is non-negative) bounded from the modes: at least that,
+    and close to it."""
+    f = _grooved_film()
+    f.solve(ex=6e-6, ey=-3e-6, vx=0.01, omega_journal=2000.0)
+    sb, sc, sw, sv, sch = f._mg[13:18]
+    assert SEP.factor(f._g1, f._g2, f._fixed, sb, sc, sw, sv, sch)
+    bound = SEP.inverse_norm(sb, sc, sw, sv, sch, f._fixed.shape[0])
+    A, free = _free_system(f._g1, f._g2, f._fixed)
+    exact = np.linalg.solve(A, np.ones(free.size))
+    assert exact.min() > 0.0
+    assert exact.max() <= bound < 1.5 * exact.max()
+
+
 @pytest.mark.parametrize("edges", [("open", "open"), ("open", "sealed")])
 def test_separable_film_converges_in_one_iteration_from_ambient(edges):
     """The first iteration solves a separable film exactly (the preconditioned residual

@@ -28,6 +28,9 @@ import math
 from .._jit import jit
 
 TWO_PI = 2.0 * math.pi
+#: Angles between exact evaluations of cos and sin in the assembly loops (rotation
+#: recurrences in between, accurate to ~TRIG_RESEED ulp).
+TRIG_RESEED = 16
 
 
 @jit
@@ -127,13 +130,23 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
     z_hi = -0.5 * L + n2 * dz
     zc_lo = z_lo + 0.5 * dz              # first and last cell centre
     zc_hi = -0.5 * L + (n2 - 1) * dz + 0.5 * dz
+    # cos and sin of the face and centre angles by rotation from one angle to the next
+    # (four library calls per angle were half the assembly), re-seeded every
+    # TRIG_RESEED angles so that round-off cannot accumulate
+    cd = math.cos(dth)
+    sd = math.sin(dth)
+    cf = sf = cc = sc = 0.0              # set at i = 0
     for i in range(n1):
         th_c = (i + 0.5) * dth
         th_f = i * dth
-        cc = math.cos(th_c)
-        sc = math.sin(th_c)
-        cf = math.cos(th_f)
-        sf = math.sin(th_f)
+        if i % TRIG_RESEED == 0:
+            cc = math.cos(th_c)
+            sc = math.sin(th_c)
+            cf = math.cos(th_f)
+            sf = math.sin(th_f)
+        else:
+            cc, sc = cc * cd - sc * sd, sc * cd + cc * sd
+            cf, sf = cf * cd - sf * sd, sf * cd + cf * sd
         clc, dclc = bore_clearance(th_c - phi_b, c_l, e_p, n_lobes, th_s, alpha)
         clm, _ = bore_clearance(th_f - side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
         clp, _ = bore_clearance(th_f + side - phi_b, c_l, e_p, n_lobes, th_s, alpha)

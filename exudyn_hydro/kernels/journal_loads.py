@@ -16,6 +16,7 @@ The bore receives -F and -M.
 import math
 
 from .._jit import jit
+from .journal_gap import TRIG_RESEED
 
 TWO_PI = 2.0 * math.pi
 
@@ -43,11 +44,18 @@ def journal_loads(p, F, h, eta, kin, geo, p_amb, p_cav, half_sommerfeld, out):
     du = ub - uj
     i2dx = 0.5 / dx
     lo = p_cav if half_sommerfeld else -1e300
-    # column sums first: the angle's cos/sin multiply once per column
+    # column sums first: the angle's cos/sin multiply once per column (by rotation from
+    # the previous angle, as in journal_gap.journal_coefficients)
+    cd = math.cos(dth)
+    sd = math.sin(dth)
+    ct = st = 0.0                        # set at i = 0
     for i in range(n1):
-        th = (i + 0.5) * dth
-        ct = math.cos(th)
-        st = math.sin(th)
+        if i % TRIG_RESEED == 0:
+            th = (i + 0.5) * dth
+            ct = math.cos(th)
+            st = math.sin(th)
+        else:
+            ct, st = ct * cd - st * sd, st * cd + ct * sd
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
         sp = 0.0      # sum of gauge pressures (Pa)
