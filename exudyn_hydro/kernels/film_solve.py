@@ -13,9 +13,9 @@ Common part of the parameter vector ``prm`` (film kernels append their own entri
 """
 from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
-                       own_slope_field,
-                       linear_residual_field, pressure_span, update_fraction_field,
-                       mass_flows, MODEL_REYNOLDS, MODEL_TWO_PHASE, MODEL_JFO)
+                       linear_source_residual, own_slope_field, linear_residual_field,
+                       pressure_span, update_fraction_field, mass_flows, MODEL_REYNOLDS,
+                       MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
@@ -368,15 +368,18 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     else:
         used = 0.0
         if sb.shape[0] > 1:
-            linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
-                          F_acc, inv_dt, fixed, bsrc)
+            # the right-hand side and the warm start's residual (in the CG's workspace)
+            linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
+                                   h, hdot, F_acc, inv_dt, fixed, bsrc, sw[3])
+            fresh = True
             lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
             if ext[1] != 0.0 and SEP.fits(g1, g2, sb, sv):
                 # the preconditioner of an earlier solve (of this step or an earlier
                 # one), while its fits still hold
                 flim = SEP.FROZEN_MAX_ITER if SEP.FROZEN_MAX_ITER < lim else lim
                 done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, flim,
-                                 stats)
+                                 stats, True)
+                fresh = False
                 used = stats[0]
                 if not done:
                     _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False,
@@ -386,7 +389,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
                 if SEP.factor(g1, g2, fixed, sb, sc, sw, sv, sch):
                     ext[1] = 1.0
                     done = SEP.solve(p, bsrc, g1, g2, fixed, sb, sc, sw, sv, sch, tol, lim,
-                                     stats)
+                                     stats, fresh)
                     used += stats[0]
             if not done:
                 _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, False, p_floor,

@@ -399,6 +399,43 @@ def linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdo
 
 
 @jit
+def linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                           F_old, inv_dt, fixed, b, R):
+    """linear_source and linear_residual_field in one pass: b of A p = b (kg/s) and
+    R <- A p - b (kg/s, 0 on supply cells) for the field p as it is."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in range(n2):
+            if fixed[i, j] >= 0:
+                b[i, j] = p[i, j]
+                R[i, j] = 0.0
+                continue
+            Fi = F[i, j]
+            jm = j - 1 if j > 0 else 0
+            jp = j + 1 if j < n2 - 1 else n2 - 1
+            f_lo = F[i, jm] if j > 0 else Fb_lo
+            f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
+            r = (g2[i, j] * pb_lo[i] if j == 0 else 0.0) + (g2[i, n2] * pb_hi[i]
+                                                            if j == n2 - 1 else 0.0)
+            c = c1[ip, j]
+            r -= c * (Fi if c > 0.0 else F[ip, j])
+            c = c1[i, j]
+            r += c * (F[im, j] if c > 0.0 else Fi)
+            c = c2[i, j + 1]
+            r -= c * (Fi if c > 0.0 else f_hi)
+            c = c2[i, j]
+            r += c * (f_lo if c > 0.0 else Fi)
+            r -= a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
+            b[i, j] = r
+            wlo = g2[i, j] if j > 0 else 0.0
+            whi = g2[i, j + 1] if j < n2 - 1 else 0.0
+            R[i, j] = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
+                       - g1[ip, j] * p[ip, j] - wlo * p[i, jm] - whi * p[i, jp] - r)
+
+
+@jit
 def linear_residual_field(p, b, g1, g2, fixed, R):
     """R <- A p - b of the full-film system (kg/s), 0 on supply cells."""
     n1, n2 = p.shape

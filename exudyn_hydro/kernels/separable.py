@@ -453,32 +453,49 @@ def precondition(r, fixed, basis, cells, work, vec, chol, out):
     VT = flat[o + n2 * nm:o + 2 * n2 * nm].reshape((nm, n2))
     W7 = work[7]
     X = W7.reshape(W7.size)[:n1 * nm].reshape((n1, nm))
-    # the transforms as row updates (vector operations along contiguous rows of V, VT)
-    for i in range(n1):
-        x = X[i]
+    # the transforms as row updates (vector operations along contiguous rows of V, VT),
+    # two rows of the field per pass over the basis (an odd last row pairs with itself,
+    # adding zeros)
+    for i0 in range(0, n1, 2):
+        i1 = i0 + 1 if i0 + 1 < n1 else i0
+        x = X[i0]
+        y = X[i1]
         for k in range(nm):
             x[k] = 0.0
-        ri = r[i]
+            y[k] = 0.0
+        ra = r[i0]
+        rb = r[i1]
         for j in range(n2):
-            rv = ri[j]
-            if rv != 0.0:
-                v = V[j]
-                for k in range(nm):
-                    x[k] += v[k] * rv
+            a = ra[j]
+            b = rb[j] if i1 != i0 else 0.0
+            v = V[j]
+            for k in range(nm):
+                vk = v[k]
+                x[k] += vk * a
+                y[k] += vk * b
     _mode_solve(X, n1, nm, work, vec)
     if cells[0, 0] > 0:
         _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
-    for i in range(n1):
-        oi = out[i]
+    for i0 in range(0, n1, 2):
+        i1 = i0 + 1 if i0 + 1 < n1 else i0
+        oa = out[i0]
+        ob = out[i1]
         for j in range(n2):
-            oi[j] = 0.0
-        x = X[i]
+            oa[j] = 0.0
+            ob[j] = 0.0
+        x = X[i0]
+        y = X[i1]
         for k in range(nm):
-            xv = x[k]
+            a = x[k]
+            b = y[k] if i1 != i0 else 0.0
             vt = VT[k]
             for j in range(n2):
-                oi[j] += vt[j] * xv
+                vj = vt[j]
+                oa[j] += vj * a
+                ob[j] += vj * b
+    for i in range(n1):
         fi = fixed[i]
+        oi = out[i]
         for j in range(n2):
             if fi[j] >= 0:
                 oi[j] = 0.0
@@ -526,9 +543,11 @@ def _largest(x):
 
 
 @jit
-def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, stats):
+def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, stats,
+          have_residual=False):
     """Conjugate gradients on A p = b from p as given (supply cells hold their values).
 
+    have_residual: work[3] already holds A p - b (reynolds.linear_source_residual).
     Stops when the largest pressure update falls below ``tol`` times the field's span
     (reynolds.pressure_span), the line-multigrid solver's test, or when the error left
     is below ESTIMATE_FACTOR times that, as bounded by ||M^-1|| ||r|| (factor's bound:
@@ -546,7 +565,8 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
     Q = work[6]
     # R = A p - b: the sign of reynolds.linear_residual_field, so that the film's mass
     # balance can take it as it is
-    linear_residual_field(p, b, g1, g2, fixed, R)
+    if not have_residual:
+        linear_residual_field(p, b, g1, g2, fixed, R)
     precondition(R, fixed, basis, cells, work, vec, chol, Z)
     for i in range(n1):
         for j in range(n2):
