@@ -15,6 +15,7 @@ first-call compile time (measured in a fresh process with an empty numba cache).
 benchmark, not a test:
 
     python scripts/bench_films.py [--repeat 200] [--orbit-step 1e-3 0.1] [--json out.json]
+        [--models half-sommerfeld two-phase] [--grids 64x16] [--no-compile]
 """
 import argparse
 import json
@@ -106,7 +107,14 @@ def main():
     ap.add_argument("--orbit-step", type=float, nargs="+", default=(1e-3, 0.1),
                     help="orbit angle per time step (rad)")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--models", nargs="+",
+                    default=("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"))
+    ap.add_argument("--grids", nargs="+", default=("64x16", "128x32"),
+                    help="n_circ x n_axial")
+    ap.add_argument("--no-compile", action="store_true",
+                    help="skip the first-call compile time (a fresh process, ~100 s)")
     args = ap.parse_args()
+    grids = [tuple(int(v) for v in g.lower().split("x")) for g in args.grids]
     import numba
     import exudyn_hydro
     print(f"exudyn_hydro {exudyn_hydro.__version__}, numba {numba.__version__}, numpy "
@@ -118,8 +126,8 @@ def main():
     rows = []
     print(f"{'model':>16} {'grid':>7} {'step':>6} {'tol':>6} {'median us':>10} "
           f"{'IQR us':>15} {'iterations':>10} {'commit us':>10} {'again us':>9}")
-    for n_circ, n_axial in ((64, 16), (128, 32)):
-        for model in ("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"):
+    for n_circ, n_axial in grids:
+        for model in args.models:
             for step in args.orbit_step:
                 for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
                     med, q1, q3, it, cm, ag = time_model(model, n_circ, n_axial,
@@ -133,8 +141,9 @@ def main():
                           f"{cm * 1e6:10.1f} {ag * 1e6:9.1f}")
     ref_after = host_reference.reference_us()
     print(host_reference.line())
-    ct = compile_time()
-    print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
+    ct = float("nan") if args.no_compile else compile_time()
+    if not args.no_compile:
+        print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(dict(rows=rows, compile_s=ct,
