@@ -33,7 +33,8 @@ basis (basis_rows(n1, n2, nm), n2 + 1): [0, k] lambda_k, [0, n2] nm; [1, j] a[j]
     [2, j] b[j] (faces 0 .. n2); from row 3 on, read as one contiguous vector (offset _V_ROW):
     the modes V (n2, nm) (zero rows at held columns), their transpose VT (nm, n2), vmax[k]
     = max_j |V[j, k]|, and ONES (n1, nm), the mode transform of the free cells' indicator
-    -- contiguous blocks, so that both transforms are BLAS products (np.dot).
+    (contiguous rows: the transforms run as vector updates along rows of V and VT, not
+    as reductions, which without fastmath are latency-bound).
 cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacitance
     cell c, m its row's index among the nd distinct rows; [1 + ns + m, 0] that row's i;
     [1 + ns + nd + i, 0] 1 if row i is held at every free j.
@@ -181,7 +182,7 @@ _V_ROW = 3
 
 @jit
 def _mode_solve(X, n1, nm, work, vec):
-    """X[:, :nm] <- (T1 + lambda_k diag(Gz))^-1 X, every mode k at once (in place)."""
+    """X[i, k] <- (T1 + lambda_k diag(Gz))^-1 X, every mode k < nm at once (in place)."""
     ib = work[0]
     cp = work[1]
     z = work[2]
