@@ -2,9 +2,10 @@
 
 Cases (``--case``):
   bench         2 x 8 taper-land pads, r = 6-12 mm, 150000 rpm, fed grooves at 3 bar (feed
-                4.5 deg x 6-8 mm), 30 um total play, two-phase cavitation;
+                4.5 deg x 6-8 mm), 30 um total play;
   turbocharger  the thrust bearing of models/turbocharger.py (2 x 6 tapered-land pads,
-                r = 22-36 mm, 3000 rad/s), two-phase cavitation.
+                r = 22-36 mm, 3000 rad/s);
+both two-phase unless ``--cavitation`` says otherwise.
 Kinematics: runner 2 um off centre, tilted (bench 2e-5, 1e-5 rad; turbocharger 1e-5, 5e-6 rad).
 
 The timed calls follow a transient as a run-up's time steps do (``--step``, default 0.126
@@ -17,6 +18,7 @@ cell-centred grids (refined twice in both directions, second order); ``--study``
 the grid study behind the default grids; ``--json FILE`` writes the figures.
 
     python scripts/bench_thrust.py [--case bench] [--n-phi 20 --n-r 14 --radial nodes]
+                                   [--cavitation two-phase]
                                    [--step 0.126 | --steady] [--repeat 200] [--study]
                                    [--json out.json]
 
@@ -42,6 +44,9 @@ from exudyn_hydro.films.thrust import (ThrustPadGeometry, ThrustFilm,  # noqa: E
                                        DoubleActingThrustBearing)
 
 OMEGA = 150000 * 2 * math.pi / 60
+#: Cavitation model of both films (``--cavitation``; the run-ups' V2 / V4 levels use
+#: two-phase, V1 / V3 half-Sommerfeld).
+CAVITATION = "two-phase"
 S_TOTAL = 30e-6
 
 #: Per case: default grid (cells per segment in the angle, radial unknowns, radial scheme),
@@ -94,7 +99,7 @@ geometry = bench_geometry   # name kept for older callers
 
 def bearing(n_phi, n_r, tol, radial="cells", case="bench", max_iter=None, angular="uniform"):
     """The case's double-acting bearing on an (n_phi per segment, n_r) grid."""
-    kw = dict(tol=tol, radial=radial, angular=angular, cavitation="two-phase")
+    kw = dict(tol=tol, radial=radial, angular=angular, cavitation=CAVITATION)
     if max_iter is not None:
         kw["max_iter"] = max_iter
     if case == "bench":
@@ -103,7 +108,7 @@ def bearing(n_phi, n_r, tol, radial="cells", case="bench", max_iter=None, angula
                               n_r=n_r, supply_pressure=3e5, temperature=380.0, **kw)
         return DoubleActingThrustBearing(film(), film(), S_TOTAL)
     from models import turbocharger as tc
-    model = tc.thrust_bearing("two-phase").turbine   # geometry, oil and supply of the model
+    model = tc.thrust_bearing(CAVITATION).turbine   # geometry, oil and supply of the model
 
     def film():
         return ThrustFilm(model.geometry, model.lubricant, clearance=model.clearance,
@@ -248,8 +253,12 @@ def main():
     ap.add_argument("--steady", action="store_true",
                     help="time steady solves about a committed state instead (old protocol)")
     ap.add_argument("--study", action="store_true", help="print the grid study")
+    ap.add_argument("--cavitation", default="two-phase",
+                    choices=("two-phase", "half-sommerfeld", "jfo", "reynolds", "none"))
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
+    global CAVITATION
+    CAVITATION = a.cavitation
     c = CASES[a.case]
     n_phi = a.n_phi or c["grid"][0]
     n_r = a.n_r or c["grid"][1]
@@ -274,7 +283,9 @@ def main():
         exudyn_hydro=exudyn_hydro.__version__, numba=numba.__version__, numpy=np.__version__,
         python=sys.version.split()[0], cpu=platform.processor() or platform.machine(),
         host_reference_us=dict(before=ref_before, after=ref_after))
-    print(f"double-acting thrust bearing ({a.case}), grid {res['grid']}, tol {a.tol:g}")
+    res["cavitation"] = CAVITATION
+    print(f"double-acting thrust bearing ({a.case}), {CAVITATION}, grid {res['grid']}, "
+          f"tol {a.tol:g}")
     print(f"  median time per warm-started solve (both films, {res['protocol']}): "
           f"{t * 1e6:.0f} us (CPU {tcpu * 1e6:.0f} us), {it:.1f} iterations (both films)")
     print(f"  host reference (scripts/host_reference.py) before / after: min "

@@ -15,15 +15,18 @@ elliptic part of the problem at the speed of line relaxation. At convergence the
 sweep changes nothing, so the complementarity conditions hold cell by cell.
 """
 from .._jit import jit
-from .reynolds import cell_residual, _own_slope_coefficient, _sum_conductance, sweep_lines
+from .reynolds import cell_residual, _sum_conductance, sweep_lines, own_slope_field
 from .reynolds import pressure_span, residual_field
 from .multigrid import OVER, build_coarse, apply_coarse
 
 
 @jit
 def point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
-                inv_dt, fixed, p_cav, jfo, omega):
-    """One Gauss-Seidel sweep of local complementarity solves; returns (max |dp|, max |dF|)."""
+                inv_dt, fixed, p_cav, jfo, omega, K):
+    """One Gauss-Seidel sweep of local complementarity solves; returns (max |dp|, max |dF|).
+
+    K: the cells' own fraction slopes (reynolds.own_slope_field; JFO only), fixed during a
+    solve."""
     n1, n2 = p.shape
     dpm = 0.0
     dfm = 0.0
@@ -42,7 +45,7 @@ def point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                     pn = p_cav
                 p[i, j] = pn
             else:
-                k = _own_slope_coefficient(i, j, c1, c2, a_st, h, hdot, inv_dt)
+                k = K[i, j]
                 # full film: theta = 1, solve for p
                 p_try = p_old - (r0 + k * (1.0 - f_old)) / gs
                 if p_try >= p_cav:
@@ -81,7 +84,8 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
 
     mask: int scratch (n1, n2). stats as in film_solve.solve_smooth. Li, Si, Lj: line
     factor arrays of reynolds.factor_lines, scratch of reynolds.sweep_lines here (the
-    restricted set changes, so the lines are assembled, not factored). m1 ... wm:
+    restricted set changes, so the lines are assembled, not factored), Li[3] the own
+    fraction slopes of the point sweeps (JFO). m1 ... wm:
     multigrid hierarchy (multigrid.py), built on the pressurised set and rebuilt only when
     that set changed; R: (n1, n2) scratch.
     """
@@ -93,10 +97,14 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
     for i in range(n1):
         for j in range(n2):
             dF[i, j] = 0.0
+    # the own slopes once per solve (Li[3]: sweep_lines reads it only for two-phase)
+    K = Li[3]
+    if jfo:
+        own_slope_field(c1, c2, a_st, h, hdot, inv_dt, K)
     while it < max_iter:
         it += 1
         dpm, dfm = point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h,
-                               hdot, F_old, inv_dt, fixed, p_cav, jfo, omega_point)
+                               hdot, F_old, inv_dt, fixed, p_cav, jfo, omega_point, K)
         span = pressure_span(p, floor)
         rel = dpm / span
         if dfm > rel:
