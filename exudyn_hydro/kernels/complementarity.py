@@ -30,8 +30,8 @@ def point_sweep(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
     n1, n2 = p.shape
     dpm = 0.0
     dfm = 0.0
-    for j in range(n2):
-        for i in range(n1):
+    for i in range(n1):
+        for j in range(n2):
             if fixed[i, j] >= 0:
                 continue
             r0 = cell_residual(i, j, p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
