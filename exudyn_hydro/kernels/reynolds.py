@@ -365,6 +365,42 @@ def residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hd
 
 
 @jit
+def _cell_operator(i, j, im, ip, p, g1, g2):
+    """(A p) of free cell (i, j) in the full-film system (kg/s); neighbours im, ip."""
+    n2 = p.shape[1]
+    jm = j - 1 if j > 0 else 0
+    jp = j + 1 if j < n2 - 1 else n2 - 1
+    wlo = g2[i, j] if j > 0 else 0.0
+    whi = g2[i, j + 1] if j < n2 - 1 else 0.0
+    return (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
+            - g1[ip, j] * p[ip, j] - wlo * p[i, jm] - whi * p[i, jp])
+
+
+@jit
+def _cell_source(i, j, im, ip, F, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                 F_old, inv_dt):
+    """Right-hand side of free cell (i, j) in A p = b (kg/s); see linear_source."""
+    n2 = F.shape[1]
+    Fi = F[i, j]
+    jm = j - 1 if j > 0 else 0
+    jp = j + 1 if j < n2 - 1 else n2 - 1
+    f_lo = F[i, jm] if j > 0 else Fb_lo
+    f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
+    r = (g2[i, j] * pb_lo[i] if j == 0 else 0.0) + (g2[i, n2] * pb_hi[i]
+                                                    if j == n2 - 1 else 0.0)
+    c = c1[ip, j]
+    r -= c * (Fi if c > 0.0 else F[ip, j])
+    c = c1[i, j]
+    r += c * (F[im, j] if c > 0.0 else Fi)
+    c = c2[i, j + 1]
+    r -= c * (Fi if c > 0.0 else f_hi)
+    c = c2[i, j]
+    r += c * (f_lo if c > 0.0 else Fi)
+    r -= a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
+    return r
+
+
+@jit
 def linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
                   inv_dt, fixed, b):
     """Right-hand side b of the full-film system A p = b (kg/s).
@@ -379,23 +415,11 @@ def linear_source(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdo
         im = i - 1 if i > 0 else n1 - 1
         ip = i + 1 if i < n1 - 1 else 0
         for j in range(n2):
-            Fi = F[i, j]
-            jm = j - 1 if j > 0 else 0
-            jp = j + 1 if j < n2 - 1 else n2 - 1
-            f_lo = F[i, jm] if j > 0 else Fb_lo
-            f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
-            r = (g2[i, j] * pb_lo[i] if j == 0 else 0.0) + (g2[i, n2] * pb_hi[i]
-                                                            if j == n2 - 1 else 0.0)
-            c = c1[ip, j]
-            r -= c * (Fi if c > 0.0 else F[ip, j])
-            c = c1[i, j]
-            r += c * (F[im, j] if c > 0.0 else Fi)
-            c = c2[i, j + 1]
-            r -= c * (Fi if c > 0.0 else f_hi)
-            c = c2[i, j]
-            r += c * (f_lo if c > 0.0 else Fi)
-            r -= a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
-            b[i, j] = p[i, j] if fixed[i, j] >= 0 else r
+            if fixed[i, j] >= 0:
+                b[i, j] = p[i, j]
+            else:
+                b[i, j] = _cell_source(i, j, im, ip, F, c1, g2, c2, pb_lo, pb_hi, Fb_lo,
+                                       Fb_hi, a_st, h, hdot, F_old, inv_dt)
 
 
 @jit
@@ -412,27 +436,10 @@ def linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_s
                 b[i, j] = p[i, j]
                 R[i, j] = 0.0
                 continue
-            Fi = F[i, j]
-            jm = j - 1 if j > 0 else 0
-            jp = j + 1 if j < n2 - 1 else n2 - 1
-            f_lo = F[i, jm] if j > 0 else Fb_lo
-            f_hi = F[i, jp] if j < n2 - 1 else Fb_hi
-            r = (g2[i, j] * pb_lo[i] if j == 0 else 0.0) + (g2[i, n2] * pb_hi[i]
-                                                            if j == n2 - 1 else 0.0)
-            c = c1[ip, j]
-            r -= c * (Fi if c > 0.0 else F[ip, j])
-            c = c1[i, j]
-            r += c * (F[im, j] if c > 0.0 else Fi)
-            c = c2[i, j + 1]
-            r -= c * (Fi if c > 0.0 else f_hi)
-            c = c2[i, j]
-            r += c * (f_lo if c > 0.0 else Fi)
-            r -= a_st[i, j] * (Fi * hdot[i, j] + h[i, j] * (Fi - F_old[i, j]) * inv_dt)
+            r = _cell_source(i, j, im, ip, F, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
+                             h, hdot, F_old, inv_dt)
             b[i, j] = r
-            wlo = g2[i, j] if j > 0 else 0.0
-            whi = g2[i, j + 1] if j < n2 - 1 else 0.0
-            R[i, j] = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
-                       - g1[ip, j] * p[ip, j] - wlo * p[i, jm] - whi * p[i, jp] - r)
+            R[i, j] = _cell_operator(i, j, im, ip, p, g1, g2) - r
 
 
 @jit
@@ -446,12 +453,7 @@ def linear_residual_field(p, b, g1, g2, fixed, R):
             if fixed[i, j] >= 0:
                 R[i, j] = 0.0
                 continue
-            jm = j - 1 if j > 0 else 0
-            jp = j + 1 if j < n2 - 1 else n2 - 1
-            wlo = g2[i, j] if j > 0 else 0.0
-            whi = g2[i, j + 1] if j < n2 - 1 else 0.0
-            R[i, j] = (_sum_conductance(i, j, g1, g2) * p[i, j] - g1[i, j] * p[im, j]
-                       - g1[ip, j] * p[ip, j] - wlo * p[i, jm] - whi * p[i, jp] - b[i, j])
+            R[i, j] = _cell_operator(i, j, im, ip, p, g1, g2) - b[i, j]
 
 
 @jit
