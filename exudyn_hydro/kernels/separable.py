@@ -443,6 +443,33 @@ def _capacitance_correct(X, V, n1, nm, cells, work, vec, chol):
 
 
 @jit
+def _rows_times(a, m, out):
+    """out <- a m (a (n, q), m (q, k) contiguous): the mode transforms, as row updates
+    (vector operations along contiguous rows of m, not reductions, which without
+    fastmath are latency-bound), two rows of ``a`` per pass over m (an odd last row
+    pairs with itself, adding zeros)."""
+    n, q = a.shape
+    k = m.shape[1]
+    for i0 in range(0, n, 2):
+        i1 = i0 + 1 if i0 + 1 < n else i0
+        x = out[i0]
+        y = out[i1]
+        for c in range(k):
+            x[c] = 0.0
+            y[c] = 0.0
+        ra = a[i0]
+        rb = a[i1]
+        for j in range(q):
+            u = ra[j]
+            w = rb[j] if i1 != i0 else 0.0
+            v = m[j]
+            for c in range(k):
+                vc = v[c]
+                x[c] += vc * u
+                y[c] += vc * w
+
+
+@jit
 def precondition(r, fixed, basis, cells, work, vec, chol, out):
     """out <- M^-1 r restricted to the free cells (zero on supply cells), M the separable
     operator of the last ``factor``; r (kg/s, zero on supply cells), out (Pa)."""
@@ -454,46 +481,11 @@ def precondition(r, fixed, basis, cells, work, vec, chol, out):
     VT = flat[o + n2 * nm:o + 2 * n2 * nm].reshape((nm, n2))
     W7 = work[7]
     X = W7.reshape(W7.size)[:n1 * nm].reshape((n1, nm))
-    # the transforms as row updates (vector operations along contiguous rows of V, VT),
-    # two rows of the field per pass over the basis (an odd last row pairs with itself,
-    # adding zeros)
-    for i0 in range(0, n1, 2):
-        i1 = i0 + 1 if i0 + 1 < n1 else i0
-        x = X[i0]
-        y = X[i1]
-        for k in range(nm):
-            x[k] = 0.0
-            y[k] = 0.0
-        ra = r[i0]
-        rb = r[i1]
-        for j in range(n2):
-            a = ra[j]
-            b = rb[j] if i1 != i0 else 0.0
-            v = V[j]
-            for k in range(nm):
-                vk = v[k]
-                x[k] += vk * a
-                y[k] += vk * b
+    _rows_times(r, V, X)
     _mode_solve(X, n1, nm, work, vec)
     if cells[0, 0] > 0:
         _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
-    for i0 in range(0, n1, 2):
-        i1 = i0 + 1 if i0 + 1 < n1 else i0
-        oa = out[i0]
-        ob = out[i1]
-        for j in range(n2):
-            oa[j] = 0.0
-            ob[j] = 0.0
-        x = X[i0]
-        y = X[i1]
-        for k in range(nm):
-            a = x[k]
-            b = y[k] if i1 != i0 else 0.0
-            vt = VT[k]
-            for j in range(n2):
-                vj = vt[j]
-                oa[j] += vj * a
-                ob[j] += vj * b
+    _rows_times(X, VT, out)
     for i in range(n1):
         fi = fixed[i]
         oi = out[i]
