@@ -43,6 +43,11 @@ def _versions():
             "python": sys.version.split()[0], "cpu": platform.processor() or platform.machine()}
 
 
+#: Cavitation model of all films (``--cavitation``): two-phase, the run-ups' V2 / V4
+#: level; half-Sommerfeld is V1 / V3's.
+CAVITATION = "two-phase"
+
+
 def _tol(film_tol):
     """filmTolerance keyword of the Create* calls (None: the elements' default)."""
     return {} if film_tol is None else {"filmTolerance": film_tol}
@@ -59,7 +64,7 @@ def build_jeffcott(grid, omega=600.0, film_tol=None):
                         disks=(Disk(1, 3.0, 2e-3, 1e-3),))
     W = rot.mass * 9.81
     op = eh.operating_point(eh.JournalFilm(geo, lub, n_circ=grid[0], n_axial=grid[1],
-                                           cavitation="two-phase"), omega, load=W / 2,
+                                           cavitation=CAVITATION), omega, load=W / 2,
                             coefficients=False)
     q0 = np.zeros(rot.n_dof)
     for n in range(3):
@@ -71,7 +76,7 @@ def build_jeffcott(grid, omega=600.0, film_tol=None):
     CreateLinearBearing(mbs, it, 1, stiffness=0.0, axialStiffness=1e6)
     bs = [CreateJournalBearing(mbs, it, s, eh.JournalFilm(geo, lub, n_circ=grid[0],
                                                           n_axial=grid[1],
-                                                          cavitation="two-phase"),
+                                                          cavitation=CAVITATION),
                                name=f"brg{s}", **_tol(film_tol))["bearing"] for s in (0, 2)]
     return SC, mbs, it, bs
 
@@ -102,18 +107,20 @@ def build_sfr(grid, omega=3000.0, film_tol=None):
                      initialCoordinates=x0)
     bs = []
     for k, st in enumerate((1, 2)):
-        fi = eh.JournalFilm(gi, lub, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase",
+        fi = eh.JournalFilm(gi, lub, n_circ=grid[0], n_axial=grid[1], cavitation=CAVITATION,
                             supply=(eh.FeedHole(angle=a, z=0.0, diameter=1.5e-3)
                                     for a in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)))
-        fo = eh.JournalFilm(go, lub, n_circ=grid[0], n_axial=grid[1], cavitation="two-phase",
+        fo = eh.JournalFilm(go, lub, n_circ=grid[0], n_axial=grid[1], cavitation=CAVITATION,
                             supply=(groove,))
         bs.append(CreateSemiFloatingRingBearing(
             mbs, it, st, fi, fo, ringMass=0.01, ringInertia=2e-7,
             initialRingPosition=(0.0, -go.clearance), name=f"sfr{k}",
             **_tol(film_tol))["bearing"])
     tb = DoubleActingThrustBearing(
-        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6),
-        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6), 30e-6)
+        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6,
+                   cavitation=CAVITATION),
+        ThrustFilm(tg, eh.DEFAULT_OIL, n_phi=12, n_r=4, clearance=15e-6,
+                   cavitation=CAVITATION), 30e-6)
     bs.append(CreateThrustBearing(mbs, it, 1, tb, **_tol(film_tol))["bearing"])
     return SC, mbs, it, bs
 
@@ -202,15 +209,21 @@ def main():
     ap.add_argument("--no-predictor", action="store_true",
                     help="Newton from Exudyn's zero-acceleration prediction "
                          "(SolveRotor(accelerationPredictor=False))")
+    ap.add_argument("--cavitation", default="two-phase",
+                    choices=("two-phase", "half-sommerfeld", "jfo", "reynolds"),
+                    help="cavitation model of the journal and thrust films")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
+    global CAVITATION
+    CAVITATION = a.cavitation
     from exudyn_hydro.elements._coupling import Coupling
     Coupling.fd_scheme = a.fd
     newton = {k: v for k, v in (("maxModifiedNewtonIterations", a.max_mod),
                                  ("newtonTolerance", a.rtol),
                                  ("absoluteTolerance", a.atol)) if v is not None}
     res = {"versions": _versions(), "grid": list(a.grid), "fd": a.fd, "newton": newton,
-           "film_tol": a.film_tol, "predictor": not a.no_predictor}
+           "film_tol": a.film_tol, "predictor": not a.no_predictor,
+           "cavitation": CAVITATION}
     res["host_reference_us_before"] = host_reference.reference_us()
     print(host_reference.line())
     cases = {"jeffcott": (build_jeffcott, 5e-5), "sfr": (build_sfr, 5e-6)}

@@ -41,6 +41,12 @@ FROZEN_MAX_ITER = 40
 #: test stays a bound on the error. Beyond it (a jump of the state, a gap closing) a
 #: slowly contracting iteration would take small updates for convergence.
 FROZEN_FIT = 0.2
+#: Line-multigrid solves (two-phase, full film) also stop when the error left after an
+#: iteration, estimated from its update d_k and the contraction q = d_k / d_(k-1) of the
+#: last two as d_k q / (1 - q), is below the tolerance, provided q is below this ratio:
+#: the test "last update below the tolerance" alone leaves an error of about q times the
+#: tolerance and costs one iteration more (two-phase 64x16 near the fronts: q ~ 0.1).
+ESTIMATE_RATIO = 0.5
 
 
 @jit
@@ -93,7 +99,9 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     or a difference step from that solve's); else it is built in the first iteration.
     A diverging iteration (the update 1000 times its best, or NaN) stops early, as does a
     stalled two-phase one, so that solve_film can restart it; returns True then.
-    stats[0] <- iterations, stats[1] <- last relative pressure update,
+    Stops when the relative pressure update, or the error it leaves as estimated from the
+    contraction of the last two updates (ESTIMATE_RATIO), falls below ``tol``.
+    stats[0] <- iterations, stats[1] <- last relative pressure update (or that estimate),
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
@@ -113,6 +121,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     best_d = 1e300     # smallest absolute update so far (Pa): a divergence grows p, the
     mark = 1e300       # relative update alone stays O(1); best at its last halving
     it_mark = 0
+    rel_prev = 0.0     # the previous iteration's relative update
     while it < max_iter:
         it += 1
         if two_phase:
@@ -138,6 +147,13 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         rel = d / pressure_span(p, floor)
         if rel < tol:
             break
+        if it > 1 and rel < ESTIMATE_RATIO * rel_prev:
+            q = rel / rel_prev
+            est = rel * q / (1.0 - q)
+            if est < tol:
+                rel = est
+                break
+        rel_prev = rel
         # a diverging (or, two-phase, stalled) iteration: stop early, solve_film restarts it
         # from the warm start with less relaxation / over-correction
         best = rel if rel < best else best

@@ -106,8 +106,17 @@ def plan(g1_ref, g2_ref, fixed):
     ci, cj = np.nonzero(cap)
     if ci.size > MAX_CAPACITANCE:
         return None
-    a = g1_ref.mean(axis=0)
-    b = g2_ref.mean(axis=0)
+    # the grid factors from the lines clear of supply features: a feature's faces carry
+    # their own conductances (a fed region that starts at its cell faces doubles them,
+    # films.thrust), which would bias the factors of every line through the feature
+    # (thrust bench, 2 x 8 fed pads: 4.2 CG iterations per solve with them, 3.3 without)
+    feat = held & ~col_held[None, :]
+    clear = ~feat.any(axis=1)
+    clear &= np.roll(clear, 1)       # i-face i lies between cells i - 1 and i
+    if not clear.any():
+        clear[:] = True
+    a = g1_ref[clear].mean(axis=0)
+    b = g2_ref[clear].mean(axis=0)
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or a[free_cols].min() <= 0:
         return None
     scale_a = a[free_cols].mean()
