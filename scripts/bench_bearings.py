@@ -210,7 +210,7 @@ def main():
                     help="Newton from Exudyn's zero-acceleration prediction "
                          "(SolveRotor(accelerationPredictor=False))")
     ap.add_argument("--cavitation", default="two-phase",
-                    choices=("two-phase", "half-sommerfeld", "jfo", "reynolds"),
+                    choices=("two-phase", "half-sommerfeld"),
                     help="cavitation model of the journal and thrust films")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()

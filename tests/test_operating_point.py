@@ -301,6 +301,20 @@ def test_bad_film_and_overload():
         operating_point(f, OMEGA, load=1e9, coefficients=False)
 
 
+def test_jfo_without_supply_is_refused():
+    """A mass-conserving JFO film takes oil in only through a supply feature or an edge
+    above the cavitation pressure: without either, its steady state is the dry film
+    (the iteration approached it without end before this check)."""
+    with pytest.raises(ValueError, match="supply"):
+        operating_point(film(0.02, 32, 8, cavitation="jfo"), OMEGA, eccentricity=0.5,
+                        coefficients=False)
+    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(20), pressure=2e5,
+                            z_start=-0.005, z_end=0.005)
+    op = operating_point(film(0.02, 32, 8, cavitation="jfo", supply=(groove,)), OMEGA,
+                         eccentricity=0.5, coefficients=False)
+    assert op.load > 0 and op.supply_flow > 0
+
+
 # ---------------------------------------------------------------------- 4. stability
 def _boundary(gamma2_of_eps, lo, hi):
     """Eccentricity where gamma^2 changes sign (linear interpolation between lo and hi)."""

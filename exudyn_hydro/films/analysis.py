@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize
 
+from .. import constants as C
 from .journal import JournalFilm, JournalResult
 
 #: Largest eccentricity ratio the equilibrium search may visit: the film kernels limit the
@@ -319,6 +320,14 @@ def operating_point(film, speed, eccentricity=None, load=None, load_angle=-math.
         raise ValueError(f"fd_step must lie in (0, 0.2], got {fd_step!r}")
     if not (_finite_number(force_tol) and 0 < force_tol < 1):
         raise ValueError(f"force_tol must lie in (0, 1), got {force_tol!r}")
+    if (film.model == C.Cavitation.JFO and not film.supply
+            and not ("open" in film.edges and film.p_ambient > film.p_cavitation)):
+        # the mass-conserving film takes oil in only through a supply feature or an edge
+        # above the cavitation pressure; without either its steady state is the dry film
+        # (p = p_cav everywhere, no load), which the iteration approaches without end
+        raise ValueError("a steady 'jfo' film needs a supply feature (feed hole or groove) "
+                         "or an open edge with p_ambient > p_cavitation: without one it "
+                         "runs dry and carries no load")
 
     speed = float(speed)
     a = float(load_angle)

@@ -15,7 +15,7 @@ from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
                        linear_source_residual, own_slope_field, linear_residual_field,
                        pressure_span, update_fraction_field, mass_flows, MODEL_REYNOLDS,
-                       MODEL_TWO_PHASE, MODEL_JFO)
+                       MODEL_TWO_PHASE, MODEL_JFO, ESTIMATE_RATIO)
 from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
@@ -41,12 +41,6 @@ FROZEN_MAX_ITER = 40
 #: test stays a bound on the error. Beyond it (a jump of the state, a gap closing) a
 #: slowly contracting iteration would take small updates for convergence.
 FROZEN_FIT = 0.2
-#: Line-multigrid solves (two-phase, full film) also stop when the error left after an
-#: iteration, estimated from its update d_k and the contraction q = d_k / d_(k-1) of the
-#: last two as d_k q / (1 - q), is below the tolerance, provided q is below this ratio:
-#: the test "last update below the tolerance" alone leaves an error of about q times the
-#: tolerance and costs one iteration more (two-phase 64x16 near the fronts: q ~ 0.1).
-ESTIMATE_RATIO = 0.5
 
 
 @jit
@@ -100,7 +94,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     A diverging iteration (the update 1000 times its best, or NaN) stops early, as does a
     stalled two-phase one, so that solve_film can restart it; returns True then.
     Stops when the relative pressure update, or the error it leaves as estimated from the
-    contraction of the last two updates (ESTIMATE_RATIO), falls below ``tol``.
+    contraction of the last two updates (reynolds.ESTIMATE_RATIO), falls below ``tol``.
     stats[0] <- iterations, stats[1] <- last relative pressure update (or that estimate),
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
