@@ -190,18 +190,17 @@ def _line_sweeps(lv, m1, m2, off, A, wl, wm):
                 k = o + i * n2 + j
                 X[k] = T[k] - fac[j] * iz[k]
     for c in range(2):
-        for j in range(n2):
-            for i in range(c, n1, 2):
+        # the j-lines one at a time along their contiguous rows (reynolds.sweep_lines)
+        for i in range(c, n1, 2):
+            for j in range(n2):
                 k = o + i * n2 + j
                 km = k - n2 if i > 0 else k + (n1 - 1) * n2
                 kp = k + n2 if i < n1 - 1 else k - (n1 - 1) * n2
                 r = B[k] - W[k] * X[km] - E[k] * X[kp]
                 T[k] = (r - S[k] * T[k - 1]) * jib[k] if j > 0 else r * jib[k]
-        for j in range(n2 - 2, -1, -1):
-            for i in range(c, n1, 2):
+            for j in range(n2 - 2, -1, -1):
                 k = o + i * n2 + j
                 T[k] -= jcp[k] * T[k + 1]
-        for i in range(c, n1, 2):
             for j in range(n2):
                 k = o + i * n2 + j
                 X[k] = T[k]
