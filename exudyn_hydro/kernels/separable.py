@@ -41,8 +41,9 @@ cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacit
 work (9 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vector of
     the mode systems ([i, k]); [3] residual, [4] preconditioned residual, [5] search
     direction, [6] operator product, [7] mode-space field (read as a contiguous (n1, nm) array),
-    [8, m, k] capacitance weights; [9 + m] the mode systems' inverse columns at distinct
-    row m.
+    [8] the capacitance correction's mode-space field (contiguous (n1, nm), as [7]);
+    [9 + m] the mode systems' inverse columns at distinct row m (for the capacitance
+    matrix).
 vec (9, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
     scalars (two rows), capacitance values and weights, one mode-length scratch row;
     [8, 0] the bound on ||M^-1|| (max norm, Pa s/kg) of the last ``factor`` (-1: not
@@ -434,21 +435,24 @@ def _capacitance_correct(X, V, n1, nm, cells, work, vec, chol):
             y[q] -= chol[c, q] * v
     for c in range(ns - 1, -1, -1):
         w[c] = (y[c] - _row_dot(chol[c], w, c + 1, ns)) / chol[c, c]
-    W = work[8]
-    for m in range(nd):
+    # X -= Tinv Z, Z the mode-space field of the weights (nonzero on the nd capacitance
+    # rows): one more mode solve, not the sum over the nd inverse columns, which streams
+    # nd n1 nm values per call (thrust bench: 16 rows, 75 of 145 us per preconditioning)
+    W8 = work[8]
+    Z = W8.reshape(W8.size)[:n1 * nm].reshape((n1, nm))
+    for i in range(n1):
         for k in range(nm):
-            W[m, k] = 0.0
+            Z[i, k] = 0.0
     for c in range(ns):
-        m = cells[1 + c, 2]
+        ic = cells[1 + c, 0]
         wc = w[c]
         jc = cells[1 + c, 1]
         for k in range(nm):
-            W[m, k] += V[jc, k] * wc
-    for m in range(nd):
-        T = work[9 + m]
-        for i in range(n1):
-            for k in range(nm):
-                X[i, k] -= T[i, k] * W[m, k]
+            Z[ic, k] += V[jc, k] * wc
+    _mode_solve(Z, n1, nm, work, vec)
+    for i in range(n1):
+        for k in range(nm):
+            X[i, k] -= Z[i, k]
 
 
 @jit
