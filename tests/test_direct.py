@@ -108,9 +108,8 @@ def test_direct_newton_agrees_with_the_iterative_solver_in_fewer_iterations(step
     assert np.abs(Ld - Lr).max() < 1e-6 * scale
     assert np.abs(Lm - Lr).max() < 1e-6 * scale
     if step > 0.01:
-        # Newton's quadratic convergence: measured 4.74 against 5.78 iterations (the
-        # line multigrid's stop on the contraction estimate; 4.2-5.0 against 6.9 without)
-        assert it_d < 0.85 * it_m, (it_d, it_m)
+        # Newton's quadratic convergence: measured 4.2-5.0 against 6.9 iterations
+        assert it_d < 0.8 * it_m, (it_d, it_m)
 
 
 def test_direct_newton_conserves_mass_on_the_orbit():

@@ -62,10 +62,7 @@ def test_held_difference_is_the_derivative_in_fewer_iterations(model):
     err = np.abs((held - base) / hx - ref).max() / np.abs(ref).max()
     # a held start from an unrelated field would leave errors ~ tol / 1e-5 = 1e-2
     assert err < 2e-3, err
-    # measured (48x12, tol 1e-7): held 5 / 4 / 4 against free 9 / 9 / 10 (half-Sommerfeld
-    # by the line multigrid, two-phase, JFO); a start from the accepted history would take
-    # as many as the free solve
-    assert it_held <= 0.6 * it_free and it_free == it_base, (it_held, it_free, it_base)
+    assert it_held <= 0.5 * it_free and it_free == it_base, (it_held, it_free, it_base)
 
 
 @pytest.mark.parametrize("release", ["release_start", "commit"])

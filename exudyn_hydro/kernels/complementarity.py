@@ -16,7 +16,7 @@ sweep changes nothing, so the complementarity conditions hold cell by cell.
 """
 from .._jit import jit
 from .reynolds import cell_residual, _sum_conductance, sweep_lines, own_slope_field
-from .reynolds import pressure_span, residual_field, ESTIMATE_RATIO
+from .reynolds import pressure_span, residual_field
 from .multigrid import OVER, build_coarse, apply_coarse
 
 
@@ -94,8 +94,6 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
     rel = 1.0
     floor = 1.0
     built = False   # mask holds the previous solve's set until the first rebuild
-    changed = True  # the pressurised set changed in the last iteration
-    rel_prev = 0.0
     for i in range(n1):
         for j in range(n2):
             dF[i, j] = 0.0
@@ -113,13 +111,6 @@ def solve_complementarity(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, 
             rel = dfm
         if rel < tol:
             break
-        if it > 1 and not changed and rel < ESTIMATE_RATIO * rel_prev:
-            q = rel / rel_prev
-            est = rel * q / (1.0 - q)
-            if est < tol:
-                rel = est
-                break
-        rel_prev = rel
         # line sweeps and a coarse correction over the pressurised set (theta = 1,
         # p > p_cav): the other cells are held like supply cells for this part
         nfree = 0

@@ -15,7 +15,7 @@ from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
                        linear_source_residual, own_slope_field, linear_residual_field,
                        pressure_span, update_fraction_field, mass_flows, MODEL_REYNOLDS,
-                       MODEL_TWO_PHASE, MODEL_JFO, ESTIMATE_RATIO)
+                       MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
@@ -93,9 +93,7 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     or a difference step from that solve's); else it is built in the first iteration.
     A diverging iteration (the update 1000 times its best, or NaN) stops early, as does a
     stalled two-phase one, so that solve_film can restart it; returns True then.
-    Stops when the relative pressure update, or the error it leaves as estimated from the
-    contraction of the last two updates (reynolds.ESTIMATE_RATIO), falls below ``tol``.
-    stats[0] <- iterations, stats[1] <- last relative pressure update (or that estimate),
+    stats[0] <- iterations, stats[1] <- last relative pressure update,
     stats[2] <- normalised residual, stats[3] <- 1 if converged else 0.
     """
     nl = m1.shape[0]
@@ -115,7 +113,6 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     best_d = 1e300     # smallest absolute update so far (Pa): a divergence grows p, the
     mark = 1e300       # relative update alone stays O(1); best at its last halving
     it_mark = 0
-    rel_prev = 0.0     # the previous iteration's relative update
     while it < max_iter:
         it += 1
         if two_phase:
@@ -141,13 +138,6 @@ def solve_smooth(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         rel = d / pressure_span(p, floor)
         if rel < tol:
             break
-        if it > 1 and rel < ESTIMATE_RATIO * rel_prev:
-            q = rel / rel_prev
-            est = rel * q / (1.0 - q)
-            if est < tol:
-                rel = est
-                break
-        rel_prev = rel
         # a diverging (or, two-phase, stalled) iteration: stop early, solve_film restarts it
         # from the warm start with less relaxation / over-correction
         best = rel if rel < best else best

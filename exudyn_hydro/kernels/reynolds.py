@@ -540,15 +540,6 @@ def sweep_linear(p, b, g1, g2, fixed, Li, Si, Lj, omega, w2, S):
     return big
 
 
-#: Iterative solves (line multigrid: two-phase, full film; complementarity: Swift-Stieber,
-#: JFO) also stop when the error left after an iteration, estimated from its update d_k
-#: and the contraction q = d_k / d_(k-1) of the last two as d_k q / (1 - q), is below the
-#: tolerance, provided q is below this ratio: the test "last update below the tolerance"
-#: alone leaves an error of about q times the tolerance and costs one iteration more
-#: (two-phase 64x16 near the fronts: q ~ 0.1).
-ESTIMATE_RATIO = 0.5
-
-
 @jit
 def pressure_span(p, floor):
     """max(p) - min(p) (Pa), at least ``floor`` and 1e-3 max |p|; NaN for a field that
