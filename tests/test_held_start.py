@@ -15,16 +15,14 @@ import pytest
 import exudyn_hydro as eh
 from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm
 
+from orbits import grooved_film
+
 C = 15e-6
 DT = 1e-4
 
 
 def film(model):
-    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=C)
-    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
-                            z_start=-0.003, z_end=0.003)
-    f = eh.JournalFilm(geo, lub, n_circ=48, n_axial=12, cavitation=model, supply=(groove,))
+    f = grooved_film(model, 48, 12)
     f.tolerance = 1e-7
     return f
 

@@ -11,39 +11,22 @@ the tolerance (session 11) left 2e-7 (two-phase), 7.6e-7 (JFO: its test runs aft
 point sweep, mid-iteration) and 1.5e-7 (full film) here, measured 3.1e-8, 6.9e-8 and
 2.8e-8 with the update test.
 """
-import math
-
 import numpy as np
 import pytest
 
-import exudyn_hydro as eh
 from exudyn_hydro.kernels.reynolds import pressure_span
 
-C = 15e-6
+from orbits import grooved_film, orbit_steps
+
 TOL = 1e-7
-
-
-def _film(model):
-    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=C)
-    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
-                            z_start=-0.003, z_end=0.003)
-    f = eh.JournalFilm(geo, lub, n_circ=32, n_axial=8, cavitation=model, supply=(groove,))
-    f.separable = False     # the line multigrid (the CG stops on its own error bound)
-    return f
 
 
 @pytest.mark.parametrize("model", ["two-phase", "jfo", "half-sommerfeld"])
 def test_tolerance_bounds_the_error_left(model):
-    f = _film(model)
-    whirl, e, step = 1000.0, 0.5 * C, 0.03
-    dt = step / whirl
-    kin = f.kinematics(omega_journal=2000.0)
+    f = grooved_film(model, 32, 8)
+    f.separable = False     # the line multigrid (the CG stops on its own error bound)
     worst = 0.0
-    for k in range(40):
-        a = step * k
-        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+    for k, (kin, dt) in enumerate(orbit_steps(f, 0.03, 40)):
         if k >= 10:
             f.tolerance = 1e-13
             f.solve_kin(kin, dt)
