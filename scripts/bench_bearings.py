@@ -2,11 +2,13 @@
 
 Cases
 -----
-* ``jeffcott``: flexible shaft (2 elements) with a disk in the middle on two two-phase
-  journal films (default 64 x 16), constant speed, released near its equilibrium.
+* ``jeffcott``: flexible shaft (2 elements) with a disk in the middle on two journal films
+  (default 64 x 16), constant speed, released near its equilibrium.
 * ``sfr``: small turbocharger-like rotor (3 elements, compressor and turbine wheels) on two
   semi-floating ring bearings (three-lobe inner film, outer squeeze film with a
   circumferential groove: four journal films) and a double-acting thrust bearing.
+
+All films two-phase (the V2 / V4 level) unless ``--cavitation half-sommerfeld`` (V1 / V3).
 
 For each case: a short warm-up run (compiles, settles the film histories), then a timed
 run; per-step wall times are taken in a post-step function and their median is printed,
@@ -17,6 +19,7 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
                                      [--case all] [--fd central] [--json out.json]
                                      [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
                                      [--reference] [--no-predictor]
+                                     [--cavitation two-phase|half-sommerfeld]
 
 Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
 the timed steps only (after the warm-up, which also covers the violent release: the first
