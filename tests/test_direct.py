@@ -5,7 +5,6 @@ block-tridiagonal matrix; the film solved by direct Newton against the same film
 by the line sweeps and multigrid (``film.direct = False``) and against a tight reference,
 along a whirl orbit (transient, history-dependent two-phase solves).
 """
-import math
 
 import numpy as np
 import pytest
@@ -13,7 +12,7 @@ import pytest
 import exudyn_hydro as eh
 from exudyn_hydro.kernels import direct as D
 
-from orbits import whirl_orbit
+from orbits import grooved_film, orbit_steps, whirl_orbit
 
 
 def _periodic_block_matrix(Ld, Ud, Dg, Sd, Nd):
@@ -72,12 +71,7 @@ def test_workspace_only_for_narrow_films():
 
 
 def _film(n_circ=24, n_axial=6, tol=1e-7):
-    lub = eh.Lubricant.isoviscous(0.015, 850.0, alpha_b=0.085, r0=0.0, p0=1e5, T0=353.15)
-    geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
-    groove = eh.AxialGroove(angle=math.pi / 2, width=math.radians(25), pressure=2e5,
-                            z_start=-0.003, z_end=0.003)
-    f = eh.JournalFilm(geo, lub, n_circ=n_circ, n_axial=n_axial, cavitation="two-phase",
-                       supply=(groove,))
+    f = grooved_film("two-phase", n_circ, n_axial)
     f.tolerance = tol
     f.direct = True
     return f
@@ -114,12 +108,7 @@ def test_direct_newton_agrees_with_the_iterative_solver_in_fewer_iterations(step
 
 def test_direct_newton_conserves_mass_on_the_orbit():
     f = _film()
-    kin = f.kinematics(omega_journal=2000.0)
-    e, whirl, dt = 0.5 * 15e-6, 1000.0, 1e-4
-    for k in range(30):
-        a = whirl * k * dt
-        kin[0], kin[1] = e * math.cos(a), e * math.sin(a)
-        kin[4], kin[5] = -e * whirl * math.sin(a), e * whirl * math.cos(a)
+    for kin, dt in orbit_steps(f, 0.1, 30):
         f.solve_kin(kin, dt)
         r = f.result()
         inflow = abs(r.flow_supply).sum()
