@@ -101,11 +101,14 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
     (Mx, My) = (-z Fy, z Fx).
     """
     ex, ey, px, py = kin[:4].tolist()    # floats: numpy scalars are slower here
+    r_contact = clearance - CONTACT_ONSET * delta
+    # |e(z)| <= |x| + |y| at both edges: most calls are far from contact
+    if abs(ex) + abs(ey) + half_length * (abs(px) + abs(py)) <= r_contact:
+        return
     for z in (-half_length, half_length):
         x = ex + z * py
         y = ey - z * px
         r = math.hypot(x, y)
-        r_contact = clearance - CONTACT_ONSET * delta
         if r <= r_contact:
             continue
         fn, _ = smooth_penalty(r - r_contact, 0.5 * k, delta)
@@ -201,6 +204,8 @@ class Coupling:
     def __init__(self, model, name, dofs, mbs=None):
         self.model = model
         self.mbs = model.mbs if model is not None else mbs
+        # the package's dict of this mbs, looked up once (mbs.sys costs ~1 us a call)
+        self._reg = registry(self.mbs) if self.mbs is not None else {}
         self.name = name
         self.dofs = np.asarray(dofs, dtype=np.int64)
         self.n_local = self.dofs.size
@@ -212,7 +217,8 @@ class Coupling:
         self.n_jacobian = 0         #: Jacobian evaluations
         self.solve_time = 0.0       #: wall time spent in film solves (s)
         #: CPU time of the solving thread in film solves (s): with the films solved two at
-        #: a time (``RotorModel.hooks``) the wall times overlap, the CPU times add up
+        #: a time (``RotorModel.hooks``) the wall times overlap, the CPU times add up; on
+        #: one thread it is the wall time of the solves
         self.solve_cpu = 0.0
         self.iterations = 0         #: film iterations so far, all films of the element
         self._tol_factor = 1.0      # tolerance factor of the next solves (see force)
@@ -247,11 +253,15 @@ class Coupling:
         return d if d > 0.0 else math.inf
 
     def _timed_solve(self, t, dt):
-        c0 = time.thread_time()
+        # the thread's CPU clock is a system call (two per solve were ~6 % of the glue
+        # around the films): read only when films may run on several threads, where CPU
+        # and wall times differ; on one thread the solve's wall time is its CPU time
+        threaded = self.model is not None and self.model.hooks.threads > 1
+        c0 = time.thread_time() if threaded else 0.0
         t0 = time.perf_counter()
         loose = self._tol_factor
         films = self._loose_films() if loose != 1.0 else ()
-        tols = [f._prm[11] for f in films]
+        tols = [f._prm[11] for f in films] if films else ()
         try:
             for f, tol in zip(films, tols):
                 f._prm[11] = max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE))
@@ -259,18 +269,19 @@ class Coupling:
         except FilmConvergenceError as e:
             msg = self._fail_message(t, e)
             self.error = msg
-            registry(self.mbs)["filmError"] = msg
+            self._reg["filmError"] = msg
             raise FilmConvergenceError(msg, e.update, e.residual, e.iterations) from e
         except ValueError as e:
             msg = self._fail_message(t, e)
             self.error = msg
-            registry(self.mbs)["filmError"] = msg
+            self._reg["filmError"] = msg
             raise FloatingPointError(msg) from e
         finally:
             for f, tol in zip(films, tols):
                 f._prm[11] = tol
-        self.solve_time += time.perf_counter() - t0
-        self.solve_cpu += time.thread_time() - c0
+        wall = time.perf_counter() - t0
+        self.solve_time += wall
+        self.solve_cpu += (time.thread_time() - c0) if threaded else wall
         self.n_solves += 1
         for f in self.films():
             self.iterations += int(f.out[f._OUT_ITER])
@@ -302,7 +313,7 @@ class Coupling:
         or central when ``f0`` is None. Leaves ``self._kin`` at k0."""
         kin = self._kin
         D = None
-        films = self.films() if registry(self.mbs).get(_HELD_KEY, False) else ()
+        films = self.films() if self._reg.get(_HELD_KEY, False) else ()
         for f in films:     # the columns start from the last (base) solve's fields
             if not f.held:  # (chained: already held at the step's latest base solve)
                 f.hold_start()
@@ -363,13 +374,14 @@ class Coupling:
         for f, base, sens, known in pred:
             np.subtract(f.pressure, base, out=sens[j])
             sens[j] *= 1.0 / hj
-            known[j] = np.isfinite(sens[j]).all()
+            # a sum is finite only if every term is (no temporary array, unlike isfinite)
+            known[j] = math.isfinite(sens[j].sum())
         return out
 
     def _held_base(self):
         """After a base solve inside ``held_differences``: the step's following solves
         start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them)."""
-        if self.chain and CHAIN_BASE_SOLVES and registry(self.mbs).get(_HELD_KEY, False):
+        if self.chain and CHAIN_BASE_SOLVES and self._reg.get(_HELD_KEY, False):
             for f in self.films():
                 f.hold_start()
 
@@ -384,7 +396,7 @@ class Coupling:
             self._t_base = t
             for f in self.films():
                 f.release_start()
-        if self.chain and registry(self.mbs).get(_HELD_KEY, False):
+        if self.chain and self._reg.get(_HELD_KEY, False):
             factor = PREDICTOR_FACTOR if self._calls_in_step == 0 else RESIDUAL_FACTOR
             if self._calls_in_step > 0 and not self._chain_is_nearer(t):
                 for f in self.films():
@@ -420,8 +432,9 @@ class Coupling:
             kp = self._kin_acc_prev
         # plain floats: numpy's temporaries on 11 entries cost ~40 us per call
         d_base = d_ext = 0.0
-        for x, b, a, ap, sc in zip(self._kin.tolist(), self._kin_base.tolist(), ka.tolist(),
-                                   kp.tolist(), self._kin_scale(self._kin).tolist()):
+        kin = self._kin.tolist()
+        for x, b, a, ap, sc in zip(kin, self._kin_base.tolist(), ka.tolist(), kp.tolist(),
+                                   self._kin_scale(kin)):
             d = abs(x - b) / sc
             d_base = d if d > d_base else d_base
             d = abs(x - (a + w * (a - ap))) / sc
@@ -429,8 +442,9 @@ class Coupling:
         return d_base < d_ext
 
     def _kin_scale(self, k):
-        """Scales of the kinematics entries (their units) for ``_chain_is_nearer``."""
-        return np.ones(k.size)
+        """Scales of the kinematics entries (their units) for ``_chain_is_nearer``, as a
+        list of floats; ``k``: the kinematics as a list of floats."""
+        return [1.0] * len(k)
 
     def _base_loads(self, t, dt, k0, base):
         """Loads at k0 for forward differences (None for central): the last residual
@@ -521,7 +535,6 @@ class JournalFilmLoads:
         self.contact_delta = CONTACT_SMOOTHING * g.clearance
         self._kin = np.zeros(11)
         self._kin_base = np.zeros(11)
-        self._scale = np.ones(11)
         self._frel = np.zeros(6)
 
     def films(self):
@@ -583,13 +596,16 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         self._f_base = np.zeros(6)
         self._ql = np.zeros(n)
         self._vl = np.zeros(n)
+        # views of the kinematics that the gather writes into (slicing costs per call)
+        self._kin_q = self._kin[0:4]
+        self._kin_v = self._kin[4:8]
 
     def _set_kin(self, t, q, q_t):
         ql, vl, kin = self._ql, self._vl, self._kin
         q.take(self.dofs, out=ql)
         q_t.take(self.dofs, out=vl)
-        np.dot(self.A, ql, out=kin[0:4])
-        np.dot(self.A, vl, out=kin[4:8])
+        np.dot(self.A, ql, out=self._kin_q)
+        np.dot(self.A, vl, out=self._kin_v)
         if self._rotor_spin:
             kin[8] = self.model.speed_profile.omega(t)
         elif self._sj >= 0:
@@ -612,12 +628,7 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         c, hl = self.clearance, self.half_length
         w = max(abs(k[8]) + abs(k[9]), 1.0)
         v = max(c * w, math.hypot(k[4], k[5]), hl * math.hypot(k[6], k[7]))
-        sc = self._scale
-        sc[0:4] = (c, c, c / hl, c / hl)
-        sc[4:8] = (v, v, v / hl, v / hl)
-        sc[8] = sc[9] = w
-        sc[10] = 2.0 * math.pi
-        return sc
+        return [c, c, c / hl, c / hl, v, v, v / hl, v / hl, w, w, 2.0 * math.pi]
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
@@ -680,7 +691,6 @@ class ThrustFilmLoads:
         self.bearing = bearing
         self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
         self._kin_base = np.zeros(7)
-        self._kin_sc = np.ones(7)      # scales of _kin_scale
 
     def films(self):
         return (self.bearing.compressor, self.bearing.turbine)
@@ -730,11 +740,7 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         s, r = self._scale
         w = max(abs(k[6]), 1.0)
         v = max(s * w, abs(k[3]), r * math.hypot(k[4], k[5]))
-        sc = self._kin_sc
-        sc[0:3] = (s, s / r, s / r)
-        sc[3:6] = (v, v / r, v / r)
-        sc[6] = w
-        return sc
+        return [s, s / r, s / r, v, v / r, v / r, w]
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)

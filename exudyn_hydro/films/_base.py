@@ -1,6 +1,8 @@
 """History handling shared by every film solver: status checks, commit, reset, state."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import constants as C
@@ -220,7 +222,7 @@ class FilmHistory:
             self._p[:] = self._p_hold
             self._F[:] = self._F_hold
             self._ext[3] = 1.0
-        self._prm[13] = 0.0 if dt == float("inf") else 1.0 / dt
+        self._prm[13] = 0.0 if dt == math.inf else 1.0 / dt
         self._dt_trial = float(dt)
         order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
