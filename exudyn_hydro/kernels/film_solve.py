@@ -14,6 +14,7 @@ Common part of the parameter vector ``prm`` (film kernels append their own entri
 from .._jit import jit
 from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, residual_field,
                        linear_source_residual, own_slope_field, linear_residual_field,
+                       all_filled, filled_source_residual,
                        pressure_span, update_fraction_field, mass_flows, MODEL_REYNOLDS,
                        MODEL_TWO_PHASE, MODEL_JFO)
 from .complementarity import solve_complementarity
@@ -228,6 +229,27 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
     p1 = p_prev[0]
     p2 = p_prev[1]
     p3 = p_prev[2]
+    if not two_phase and p_floor == -1e300:
+        # the full-film models: every cell extrapolated, no floor -- the same arithmetic
+        # as below without its branches, so that the loop vectorises (64x16: 7.8 -> ~3 us)
+        for i in range(n1):
+            pi = p[i]
+            ai = p_acc[i]
+            bi = p1[i]
+            ci = p2[i]
+            di = p3[i]
+            for j in range(n2):
+                pa = ai[j]
+                pb = bi[j]
+                pc = ci[j]
+                pi[j] = pa + (c1 * (pa - pb) + c2 * (pb - pc) + c3 * (pc - di[j]))
+            fi = fixed[i]
+            for j in range(n2):
+                if fi[j] >= 0:
+                    pi[j] = pfix[i, j]
+                F[i, j] = F_acc[i, j]
+                dF[i, j] = 0.0
+        return
     for i in range(n1):
         for j in range(n2):
             if fixed[i, j] >= 0:
@@ -369,8 +391,12 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         used = 0.0
         if sb.shape[0] > 1:
             # the right-hand side and the warm start's residual (in the CG's workspace)
-            linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st,
-                                   h, hdot, F_acc, inv_dt, fixed, bsrc, sw[3])
+            if all_filled(F, F_acc):
+                filled_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                       a_st, h, hdot, F_acc, inv_dt, fixed, bsrc, sw[3])
+            else:
+                linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                                       a_st, h, hdot, F_acc, inv_dt, fixed, bsrc, sw[3])
             fresh = True
             lim = SEP.MAX_ITER if SEP.MAX_ITER < max_iter else max_iter
             if ext[1] != 0.0 and SEP.fits(g1, g2, sb, sv):
@@ -433,7 +459,10 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             balances = sw[3]
         else:
             linear_residual_field(p, bsrc, g1, g2, fixed, R)
+    # scratch for the flow scales: the conjugate-gradient solve's, free once it converged
+    # (sw[4], its last preconditioned residual); else none
+    scales = sw[4] if done else R[:1, :1]
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, p_skip, supply_out, flows, balances, full_film)
+               inv_dt, fixed, p_skip, supply_out, flows, balances, full_film, scales)
     stats[2] = flows[4]
 

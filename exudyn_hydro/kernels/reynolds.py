@@ -445,6 +445,67 @@ def linear_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_s
 
 
 @jit
+def all_filled(F, F_old):
+    """True if every cell is full of liquid now and at the last accepted step (F = 1)."""
+    n1, n2 = F.shape
+    bad = 0
+    for i in range(n1):
+        for j in range(n2):
+            bad += (F[i, j] != 1.0) + (F_old[i, j] != 1.0)
+    return bad == 0
+
+
+@jit
+def filled_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
+                           F_old, inv_dt, fixed, b, R):
+    """linear_source_residual for a film full of liquid (F = F_old = 1 in every cell).
+
+    The upwinded Couette flows are then the coefficients themselves and the storage is
+    a_st dh/dt, so the inner cells (0 < j < n2 - 1) need no branch: their loop
+    vectorises (64x16: 15.6 -> 4 us). Same operations in the same order as _cell_source
+    and _cell_operator, so the same b and R; the edge cells go through those helpers.
+    """
+    n1, n2 = p.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        ip = i + 1 if i < n1 - 1 else 0
+        for j in (0, n2 - 1):
+            r = _cell_source(i, j, im, ip, F, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi,
+                             a_st, h, hdot, F_old, inv_dt)
+            b[i, j] = r
+            R[i, j] = _cell_operator(i, j, im, ip, p, g1, g2) - r
+        bi = b[i]
+        Ri = R[i]
+        pi = p[i]
+        pm = p[im]
+        pp = p[ip]
+        g1i = g1[i]
+        g1p = g1[ip]
+        g2i = g2[i]
+        c1i = c1[i]
+        c1p = c1[ip]
+        c2i = c2[i]
+        ai = a_st[i]
+        hdi = hdot[i]
+        # (two loops of few arrays each: both vectorise)
+        for j in range(1, n2 - 1):
+            r = 0.0 - c1p[j]
+            r += c1i[j]
+            r -= c2i[j + 1]
+            r += c2i[j]
+            bi[j] = r - ai[j] * hdi[j]
+        for j in range(1, n2 - 1):
+            s = g1i[j] + g1p[j] + g2i[j] + g2i[j + 1]
+            Ri[j] = (s * pi[j] - g1i[j] * pm[j] - g1p[j] * pp[j] - g2i[j] * pi[j - 1]
+                     - g2i[j + 1] * pi[j + 1]) - bi[j]
+        fi = fixed[i]
+        for j in range(n2):
+            if fi[j] >= 0:
+                bi[j] = pi[j]
+                Ri[j] = 0.0
+
+
+@jit
 def linear_residual_field(p, b, g1, g2, fixed, R):
     """R <- A p - b of the full-film system (kg/s), 0 on supply cells."""
     n1, n2 = p.shape
@@ -568,8 +629,32 @@ def pressure_span(p, floor):
 
 
 @jit
+def _flow_scales(p, g1, c1, g2, c2, a_st, h, hdot, inv_dt, S):
+    """S <- the largest flow term of every cell (kg/s, mass_flows' normaliser): the
+    Couette and storage terms and 1e-3 of the Poiseuille outflow at the cell's pressure."""
+    n1, n2 = p.shape
+    for i in range(n1):
+        ip = i + 1 if i < n1 - 1 else 0
+        g1i = g1[i]
+        g1p = g1[ip]
+        g2i = g2[i]
+        c1i = c1[i]
+        c1p = c1[ip]
+        c2i = c2[i]
+        ai = a_st[i]
+        hi = h[i]
+        hdi = hdot[i]
+        pi = p[i]
+        Si = S[i]
+        for j in range(n2):
+            Si[j] = (abs(c1i[j]) + abs(c1p[j]) + abs(c2i[j]) + abs(c2i[j + 1])
+                     + abs(ai[j] * hdi[j]) + abs(ai[j] * hi[j] * inv_dt)
+                     + (g1i[j] + g1p[j] + g2i[j] + g2i[j + 1]) * abs(pi[j]) * 1e-3)
+
+
+@jit
 def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
-               inv_dt, fixed, p_skip, supply_out, flows, R, have_residual):
+               inv_dt, fixed, p_skip, supply_out, flows, R, have_residual, S):
     """Mass flows (kg/s) and the normalised residual of a solved field.
 
     flows[0] outflow through the j = 0 edge, flows[1] through the j = n2 edge,
@@ -581,11 +666,17 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     supply_out[k] <- mass flow fed into the film by supply feature k.
     R (n1, n2): the free cells' residuals (kg/s) of p if ``have_residual`` (the full-film
     solve has them from its linear residual), else scratch filled here by residual_field.
+    S (n1, n2): scratch for the cells' flow scales, formed first in a loop without
+    branches that vectorises (64x16: 13.6 -> 9 us; the same values); or of another
+    shape (no scratch at hand): formed cell by cell.
     """
     if not have_residual:
         residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_old,
                        inv_dt, fixed, R)
     n1, n2 = p.shape
+    scaled = S.shape[0] == n1 and S.shape[1] == n2
+    if scaled:
+        _flow_scales(p, g1, c1, g2, c2, a_st, h, hdot, inv_dt, S)
     for k in range(supply_out.shape[0]):
         supply_out[k] = 0.0
     lo_out = 0.0
@@ -612,12 +703,16 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
             err += r
             ar = abs(r) if p[i, j] > p_skip else 0.0
             rmax = ar if ar > rmax else rmax
-            sc = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
-                  + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
-                  + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
+            if scaled:
+                sc = S[i, j]
+            else:
+                sc = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
+                      + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
+                      + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
             scale = sc if sc > scale else scale
     flows[0] = lo_out
     flows[1] = hi_out
     flows[2] = stor
     flows[3] = err
     flows[4] = rmax / scale
+
