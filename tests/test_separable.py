@@ -77,6 +77,41 @@ def test_preconditioner_is_the_inverse_of_the_free_cell_system():
     assert np.all(out[f._fixed >= 0] == 0.0)
 
 
+def test_diagonal_scaling_removes_the_first_order_error_of_a_smooth_modulation():
+    """Conductances g (1 + d) with d smooth (a tilt's: linear along the axis, its slope
+    turning round the circumference, amplitude 5 %): the separable preconditioner M of g
+    inverts them with an error of order d (first order in d: between d / 2 and 2 d), the
+    diagonally scaled S M S (S^2 = diag M / diag A) to first order exactly, so its error
+    is a small fraction of that; at the film's own conductances the scaling is left out."""
+    f = _grooved_film()
+    f.solve(ex=6e-6, ey=-3e-6, vx=0.01, omega_journal=2000.0)
+    sb, sc, sw, sv, sch = f._mg[13:18]
+    assert SEP.factor(f._g1, f._g2, f._fixed, sb, sc, sw, sv, sch)
+    assert SEP._scaling(f._g1, f._g2, f._fixed, sb, sv, sw[9]) == 1.0
+    assert sv[8, 1] == 0.0
+    n1, n2 = f._fixed.shape
+    eps = 0.05
+    turn = np.cos(2 * np.pi * np.arange(n1) / n1)[:, None]
+    g1 = f._g1 * (1 + eps * turn * (2 * (np.arange(n2) + 0.5) / n2 - 1))
+    g2 = f._g2 * (1 + eps * turn * (2 * np.arange(n2 + 1) / n2 - 1))
+    A, free = _free_system(g1, g2, f._fixed)
+    x = np.random.default_rng(5).standard_normal(free.size)
+    r = np.zeros((n1, n2))
+    r.ravel()[free] = A @ x
+    out = np.zeros_like(r)
+    errors = []
+    for scaled in (False, True):
+        SEP._scaling(g1, g2, f._fixed, sb, sv, sw[9])
+        assert sv[8, 1] == 1.0
+        if not scaled:
+            sv[8, 1] = 0.0
+        SEP.precondition(r, f._fixed, sb, sc, sw, sv, sch, out)
+        errors.append(np.abs(out.ravel()[free] - x).max() / np.abs(x).max())
+    plain, scaled = errors
+    assert 0.5 * eps < plain < 2.0 * eps
+    assert scaled < 0.05 * plain
+
+
 def test_inverse_norm_bounds_the_free_cell_inverse():
     """The stopping bound ||M^-1|| (max norm) is max(A^-1 1) of the free-cell system (an
     M-matrix, so its inverse is non-negative) bounded from the modes: at least that,

@@ -19,7 +19,12 @@ remaining supply features (feed holes, partial grooves: their cells next to a fr
 enter by the capacitance matrix C = E^T M^-1 E of those cells, so that the
 preconditioner is the exact inverse of M restricted to the free cells. A tilt, or a viscosity field of another form, makes A
 differ from M; conjugate gradients then take a few more iterations, each one operator
-product and one preconditioner application.
+product and one preconditioner application. Each solve therefore applies
+S M^-1 S, with the diagonal scaling S = (diag M / diag A)^(1/2) of its own
+conductances (1 where M is exact): for a conductance field g = g_M (1 + d) with d
+smooth, S M S matches A up to a term of order grad(g_M) . grad(d) p (in 1-D, for d
+linear: to first order in d), where M alone is off by d A. It also absorbs the drift of
+the conductances from those of a preconditioner kept across solves (``fits``).
 
 ``plan`` (Python, at film set-up and when the temperature is set) fits a and b to
 reference conductances of the grid and finds the modes and capacitance cells; ``factor``
@@ -38,16 +43,17 @@ basis (basis_rows(n1, n2, nm), n2 + 1): [0, k] lambda_k, [0, n2] nm; [1, j] a[j]
 cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacitance
     cell c, m its row's index among the nd distinct rows; [1 + ns + m, 0] that row's i;
     [1 + ns + nd + i, 0] 1 if row i is held at every free j.
-work (9 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vector of
+work (10 + nd, n1, n2): [0] 1/pivots, [1] upper factors, [2] Sherman-Morrison vector of
     the mode systems ([i, k]); [3] residual, [4] preconditioned residual, [5] search
     direction, [6] operator product, [7] mode-space field (read as a contiguous (n1, nm) array),
     [8] the capacitance correction's mode-space field (contiguous (n1, nm), as [7]);
-    [9 + m] the mode systems' inverse columns at distinct row m (for the capacitance
-    matrix).
+    [9] the diagonal scaling of the solve (``_scaling``); [10 + m] the mode systems'
+    inverse columns at distinct row m (for the capacitance matrix).
 vec (9, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-Morrison
     scalars (two rows), capacitance values and weights, one mode-length scratch row;
     [8, 0] the bound on ||M^-1|| (max norm, Pa s/kg) of the last ``factor`` (-1: not
-    computed yet; ``inverse_norm``).
+    computed yet; ``inverse_norm``); [8, 1] 1 if the solve's preconditioner is scaled
+    (``_scaling``), else 0.
 chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
 """
 import numpy as np
@@ -74,6 +80,10 @@ FROZEN_MAX_ITER = 10
 #: (tilted 64x16 journal, 0.03 rad orbit steps, tol 1e-7: load errors 8e-7 with the
 #: estimate at the tolerance itself, 4e-8 without the estimate, the same iterations).
 ESTIMATE_FACTOR = 0.1
+#: The diagonal scaling (``_scaling``) is left out where diag M and diag A agree to this
+#: relative difference everywhere (a separable film at its own factors: the scaling
+#: would only cost its passes, ~3 us on 64x16).
+SCALING_SKIP = 1e-3
 #: The recursively updated residual is replaced by the true one every so many iterations
 #: (round-off drift at tight tolerances).
 TRUE_RESIDUAL_EVERY = 10
@@ -175,7 +185,7 @@ def basis_rows(n1, n2, nm):
 def allocate(n1, n2, cells):
     """Scratch (work, vec, chol) of ``factor`` / ``solve`` for a plan's cells."""
     ns, nd = int(cells[0, 0]), int(cells[0, 1])
-    return (np.zeros((9 + nd, n1, n2)), np.zeros((9, max(n1, n2, ns, 1))),
+    return (np.zeros((10 + nd, n1, n2)), np.zeros((9, max(n1, n2, ns, 1))),
             np.zeros((max(ns, 1), max(ns, 1))))
 
 
@@ -340,7 +350,7 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
     if ns > 0:
         # inverse columns of the mode systems at the distinct capacitance rows
         for m in range(nd):
-            X = work[9 + m]
+            X = work[10 + m]
             im = cells[1 + ns + m, 0]
             for i in range(n1):
                 for k in range(nm):
@@ -358,7 +368,7 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
             for d in range(c, ns):
                 m = cells[1 + d, 2]
                 if m != m_u:
-                    X = work[9 + m]
+                    X = work[10 + m]
                     for k in range(nm):
                         u[k] = V[jc, k] * X[ic, k]
                     m_u = m
@@ -483,9 +493,55 @@ def _rows_times(a, m, out):
 
 
 @jit
+def _scaling(g1, g2, fixed, basis, vec, S):
+    """S <- (diag M / diag A)^(1/2) on the free cells, 1 on supply cells (``precondition``),
+    M the separable operator of the last ``factor`` (its fitted G1, Gz), A that of the
+    conductances g1, g2; returns max S (the scaled preconditioner's norm is at most
+    max(S)^2 ||M^-1||, ``inverse_norm``). Where the diagonals agree within SCALING_SKIP
+    (a separable film at its own factors) the scaling is left out: vec[8, 1] <- 0
+    (else 1) and 1 is returned."""
+    n1, n2 = g1.shape
+    a = basis[1]
+    b = basis[2]
+    G1 = vec[0]
+    Gz = vec[1]
+    qmax = 1.0
+    dev = 0.0
+    for i in range(n1):
+        ip = i + 1 if i < n1 - 1 else 0
+        ga = G1[i] + G1[ip]
+        gz = Gz[i]
+        g1i = g1[i]
+        g1p = g1[ip]
+        g2i = g2[i]
+        fi = fixed[i]
+        si = S[i]
+        for j in range(n2):
+            dm = ga * a[j] + gz * (b[j] + b[j + 1])
+            da = g1i[j] + g1p[j] + g2i[j] + g2i[j + 1]
+            ok = fi[j] < 0 and dm > 0.0 and da > 0.0
+            q = dm / da if ok else 1.0
+            si[j] = q
+            qmax = q if q > qmax else qmax
+            d = abs(q - 1.0)
+            dev = d if d > dev else dev
+    if dev < SCALING_SKIP:
+        vec[8, 1] = 0.0
+        return 1.0
+    vec[8, 1] = 1.0
+    for i in range(n1):
+        si = S[i]
+        for j in range(n2):
+            si[j] = np.sqrt(si[j])
+    return np.sqrt(qmax)
+
+
+@jit
 def precondition(r, fixed, basis, cells, work, vec, chol, out):
-    """out <- M^-1 r restricted to the free cells (zero on supply cells), M the separable
-    operator of the last ``factor``; r (kg/s, zero on supply cells), out (Pa)."""
+    """out <- S M^-1 S r restricted to the free cells (zero on supply cells), M the
+    separable operator of the last ``factor``, S the solve's scaling (work[9],
+    ``_scaling``; none while vec[8, 1] == 0); r (kg/s, zero on supply cells), out (Pa).
+    r and out must differ."""
     n1, n2 = r.shape
     nm = int(basis[0, n2])
     flat = basis.reshape(basis.size)
@@ -494,7 +550,19 @@ def precondition(r, fixed, basis, cells, work, vec, chol, out):
     VT = flat[o + n2 * nm:o + 2 * n2 * nm].reshape((nm, n2))
     W7 = work[7]
     X = W7.reshape(W7.size)[:n1 * nm].reshape((n1, nm))
-    _rows_times(r, V, X)
+    S = work[9]
+    scaled = vec[8, 1] != 0.0
+    if scaled:
+        # out <- S r first: out is free until the back transform
+        for i in range(n1):
+            oi = out[i]
+            ri = r[i]
+            si = S[i]
+            for j in range(n2):
+                oi[j] = si[j] * ri[j]
+        _rows_times(out, V, X)
+    else:
+        _rows_times(r, V, X)
     _mode_solve(X, n1, nm, work, vec)
     if cells[0, 0] > 0:
         _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
@@ -502,9 +570,14 @@ def precondition(r, fixed, basis, cells, work, vec, chol, out):
     for i in range(n1):
         fi = fixed[i]
         oi = out[i]
-        for j in range(n2):
-            if fi[j] >= 0:
-                oi[j] = 0.0
+        si = S[i]
+        if scaled:
+            for j in range(n2):
+                oi[j] = 0.0 if fi[j] >= 0 else si[j] * oi[j]
+        else:
+            for j in range(n2):
+                if fi[j] >= 0:
+                    oi[j] = 0.0
 
 
 @jit
@@ -573,6 +646,7 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
     # balance can take it as it is
     if not have_residual:
         linear_residual_field(p, b, g1, g2, fixed, R)
+    smax = _scaling(g1, g2, fixed, basis, vec, work[9])
     precondition(R, fixed, basis, cells, work, vec, chol, Z)
     for i in range(n1):
         for j in range(n2):
@@ -614,7 +688,7 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
         if it % TRUE_RESIDUAL_EVERY == 0:
             linear_residual_field(p, b, g1, g2, fixed, R)
             rmax = _largest(R)
-        est = inverse_norm(basis, cells, work, vec, chol, n1) * rmax / span
+        est = inverse_norm(basis, cells, work, vec, chol, n1) * smax * smax * rmax / span
         if est < ESTIMATE_FACTOR * tol:
             rel = est
             ok = True
