@@ -516,12 +516,14 @@ def _scaling(g1, g2, fixed, basis, vec, S):
         g2i = g2[i]
         fi = fixed[i]
         si = S[i]
+        # the ratios in a loop without reductions (it vectorises), their extremes after
         for j in range(n2):
             dm = ga * a[j] + gz * (b[j] + b[j + 1])
             da = g1i[j] + g1p[j] + g2i[j] + g2i[j + 1]
-            ok = fi[j] < 0 and dm > 0.0 and da > 0.0
-            q = dm / da if ok else 1.0
-            si[j] = q
+            q = dm / da
+            si[j] = q if (fi[j] < 0 and dm > 0.0 and da > 0.0) else 1.0
+        for j in range(n2):
+            q = si[j]
             qmax = q if q > qmax else qmax
             d = abs(q - 1.0)
             dev = d if d > dev else dev
