@@ -231,7 +231,7 @@ def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_f
     p3 = p_prev[2]
     if not two_phase and p_floor == -1e300:
         # the full-film models: every cell extrapolated, no floor -- the same arithmetic
-        # as below without its branches, so that the loop vectorises (64x16: 7.8 -> ~3 us)
+        # as below without its branches, so that the loop vectorises (64x16: 7.8 -> ~4 us)
         for i in range(n1):
             pi = p[i]
             ai = p_acc[i]

@@ -631,9 +631,10 @@ def solve(p, b, g1, g2, fixed, basis, cells, work, vec, chol, tol, max_iter, sta
     have_residual: work[3] already holds A p - b (reynolds.linear_source_residual).
     Stops when the largest pressure update falls below ``tol`` times the field's span
     (reynolds.pressure_span), the line-multigrid solver's test, or when the error left
-    is below ESTIMATE_FACTOR times that, as bounded by ||M^-1|| ||r|| (factor's bound:
-    one max over the residual, so that a separable film stops after the one iteration
-    that solves it) or estimated by the next update M^-1 r. stats[0] <- iterations,
+    is below ESTIMATE_FACTOR times that, as bounded by max(S)^2 ||M^-1|| ||r|| (factor's
+    bound and the solve's scaling: one max over the residual, so that a separable film
+    stops after the one iteration that solves it) or estimated by the next update
+    S M^-1 S r. stats[0] <- iterations,
     stats[1] <- last relative update (or its estimate), stats[3] <- 1 converged / 0 not.
     Returns True if converged, work[3] then holding the residual A p - b (kg/s, zero on
     supply cells); False (also on a breakdown: a non-positive curvature, NaN) leaves p
