@@ -202,7 +202,8 @@ _V_ROW = 3
 
 @jit
 def _mode_solve(X, n1, nm, work, vec):
-    """X[i, k] <- (T1 + lambda_k diag(Gz))^-1 X, every mode k < nm at once (in place)."""
+    """X[i, k] <- (T1 + lambda_k diag(Gz))^-1 X, every mode k < nm at once (in place);
+    vec[7] is scratch."""
     ib = work[0]
     cp = work[1]
     z = work[2]
@@ -218,10 +219,15 @@ def _mode_solve(X, n1, nm, work, vec):
     for i in range(n1 - 2, -1, -1):
         for k in range(nm):
             X[i, k] -= cp[i, k] * X[i + 1, k]
+    # the periodic closure's factors first, then the correction along contiguous rows
+    f = vec[7]
     for k in range(nm):
-        f = (X[0, k] + s0[k] * X[n1 - 1, k]) * s1[k]
-        for i in range(n1):
-            X[i, k] -= f * z[i, k]
+        f[k] = (X[0, k] + s0[k] * X[n1 - 1, k]) * s1[k]
+    for i in range(n1):
+        Xi = X[i]
+        zi = z[i]
+        for k in range(nm):
+            Xi[k] -= f[k] * zi[k]
 
 
 @jit
