@@ -461,9 +461,10 @@ def filled_source_residual(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_s
     """linear_source_residual for a film full of liquid (F = F_old = 1 in every cell).
 
     The upwinded Couette flows are then the coefficients themselves and the storage is
-    a_st dh/dt, so the inner cells (0 < j < n2 - 1) need no branch: their loop
-    vectorises (64x16: 15.6 -> 4 us). Same operations in the same order as _cell_source
-    and _cell_operator, so the same b and R; the edge cells go through those helpers.
+    a_st dh/dt, so the inner cells (0 < j < n2 - 1) need no branch: their loops
+    vectorise (64x16: 15.9 -> 11.8 us with the call). Same operations in the same order
+    as _cell_source and _cell_operator, so the same b and R; the edge cells go through
+    those helpers.
     """
     n1, n2 = p.shape
     for i in range(n1):
@@ -667,7 +668,7 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     R (n1, n2): the free cells' residuals (kg/s) of p if ``have_residual`` (the full-film
     solve has them from its linear residual), else scratch filled here by residual_field.
     S (n1, n2): scratch for the cells' flow scales, formed first in a loop without
-    branches that vectorises (64x16: 13.6 -> 9 us; the same values); or of another
+    branches that vectorises (64x16: 13.4 -> 12.0 us; the same values); or of another
     shape (no scratch at hand): formed cell by cell.
     """
     if not have_residual:
@@ -715,4 +716,3 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     flows[2] = stor
     flows[3] = err
     flows[4] = rmax / scale
-
