@@ -630,27 +630,23 @@ def pressure_span(p, floor):
 
 
 @jit
+def _cell_flow_scale(i, j, ip, p, g1, c1, g2, c2, a_st, h, hdot, inv_dt):
+    """The largest flow term of cell (i, j) (kg/s, mass_flows' normaliser): its Couette
+    and storage terms and 1e-3 of its Poiseuille outflow at its pressure; ip = i + 1."""
+    return (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
+            + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
+            + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
+
+
+@jit
 def _flow_scales(p, g1, c1, g2, c2, a_st, h, hdot, inv_dt, S):
-    """S <- the largest flow term of every cell (kg/s, mass_flows' normaliser): the
-    Couette and storage terms and 1e-3 of the Poiseuille outflow at the cell's pressure."""
+    """S <- _cell_flow_scale of every cell, in a loop without branches (it vectorises)."""
     n1, n2 = p.shape
     for i in range(n1):
         ip = i + 1 if i < n1 - 1 else 0
-        g1i = g1[i]
-        g1p = g1[ip]
-        g2i = g2[i]
-        c1i = c1[i]
-        c1p = c1[ip]
-        c2i = c2[i]
-        ai = a_st[i]
-        hi = h[i]
-        hdi = hdot[i]
-        pi = p[i]
         Si = S[i]
         for j in range(n2):
-            Si[j] = (abs(c1i[j]) + abs(c1p[j]) + abs(c2i[j]) + abs(c2i[j + 1])
-                     + abs(ai[j] * hdi[j]) + abs(ai[j] * hi[j] * inv_dt)
-                     + (g1i[j] + g1p[j] + g2i[j] + g2i[j + 1]) * abs(pi[j]) * 1e-3)
+            Si[j] = _cell_flow_scale(i, j, ip, p, g1, c1, g2, c2, a_st, h, hdot, inv_dt)
 
 
 @jit
@@ -668,7 +664,7 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
     R (n1, n2): the free cells' residuals (kg/s) of p if ``have_residual`` (the full-film
     solve has them from its linear residual), else scratch filled here by residual_field.
     S (n1, n2): scratch for the cells' flow scales, formed first in a loop without
-    branches that vectorises (64x16: 13.4 -> 12.0 us; the same values); or of another
+    branches (64x16: 13.4 -> 12.7 us; the same values); or of another
     shape (no scratch at hand): formed cell by cell.
     """
     if not have_residual:
@@ -707,9 +703,7 @@ def mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, 
             if scaled:
                 sc = S[i, j]
             else:
-                sc = (abs(c1[i, j]) + abs(c1[ip, j]) + abs(c2[i, j]) + abs(c2[i, j + 1])
-                      + abs(a_st[i, j] * hdot[i, j]) + abs(a_st[i, j] * h[i, j] * inv_dt)
-                      + _sum_conductance(i, j, g1, g2) * abs(p[i, j]) * 1e-3)
+                sc = _cell_flow_scale(i, j, ip, p, g1, c1, g2, c2, a_st, h, hdot, inv_dt)
             scale = sc if sc > scale else scale
     flows[0] = lo_out
     flows[1] = hi_out
