@@ -54,11 +54,13 @@ vec (9, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-
     [8, 0] the bound on ||M^-1|| (max norm, Pa s/kg) of the last ``factor`` (-1: not
     computed yet; ``inverse_norm``); [8, 1] 1 if the solve's preconditioner is scaled
     (``_scaling``), else 0.
-chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U.
+chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U, and U^T below its
+    diagonal (the back substitution runs along its rows).
 """
 import numpy as np
 
 from .._jit import jit
+from .blas import matmul_into
 from .reynolds import pressure_span, linear_residual_field
 
 #: Largest number of capacitance cells (rim cells of supply features outside held rows
@@ -393,6 +395,10 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
                 u = chol[c, d]
                 for q in range(d, ns):
                     chol[d, q] -= u * chol[c, q]
+        # U^T below the diagonal, for the back substitution of _capacitance_correct
+        for c in range(ns):
+            for d in range(c + 1, ns):
+                chol[d, c] = chol[c, d]
     vec[8, 0] = -1.0     # ||M^-1|| not known yet (inverse_norm, when a solve needs it)
     return True
 
@@ -444,13 +450,20 @@ def _capacitance_correct(X, V, n1, nm, cells, work, vec, chol):
     w = vec[6]
     for c in range(ns):
         y[c] = _row_dot(V[cells[1 + c, 1]], X[cells[1 + c, 0]], 0, nm)
-    for c in range(ns):          # C w = y: U^T v = y (in y), then U w = v
+    # C w = y: U^T v = y (in y), then U w = v (in y, copied to w), both as updates along
+    # contiguous rows -- of U, then of the copy of U^T below its diagonal
+    for c in range(ns):
         y[c] /= chol[c, c]
         v = y[c]
+        uc = chol[c]
         for q in range(c + 1, ns):
-            y[q] -= chol[c, q] * v
+            y[q] -= uc[q] * v
     for c in range(ns - 1, -1, -1):
-        w[c] = (y[c] - _row_dot(chol[c], w, c + 1, ns)) / chol[c, c]
+        v = y[c] / chol[c, c]
+        w[c] = v
+        lc = chol[c]
+        for q in range(c):
+            y[q] -= lc[q] * v
     # X -= Tinv Z, Z the mode-space field of the weights (nonzero on the nd capacitance
     # rows): one more mode solve, not the sum over the nd inverse columns, which streams
     # nd n1 nm values per call (thrust bench: 16 rows, 75 of 145 us per preconditioning)
@@ -568,13 +581,13 @@ def precondition(r, fixed, basis, cells, work, vec, chol, out):
             si = S[i]
             for j in range(n2):
                 oi[j] = si[j] * ri[j]
-        _rows_times(out, V, X)
+        matmul_into(out, V, X)
     else:
-        _rows_times(r, V, X)
+        matmul_into(r, V, X)
     _mode_solve(X, n1, nm, work, vec)
     if cells[0, 0] > 0:
         _capacitance_correct(X, V, n1, nm, cells, work, vec, chol)
-    _rows_times(X, VT, out)
+    matmul_into(X, VT, out)
     for i in range(n1):
         fi = fixed[i]
         oi = out[i]
