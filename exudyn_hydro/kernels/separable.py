@@ -38,8 +38,7 @@ basis (basis_rows(n1, n2, nm), n2 + 1): [0, k] lambda_k, [0, n2] nm; [1, j] a[j]
     [2, j] b[j] (faces 0 .. n2); from row 3 on, read as one contiguous vector (offset _V_ROW):
     the modes V (n2, nm) (zero rows at held columns), their transpose VT (nm, n2), vmax[k]
     = max_j |V[j, k]|, and ONES (n1, nm), the mode transform of the free cells' indicator
-    (contiguous rows: the transforms run as vector updates along rows of V and VT, not
-    as reductions, which without fastmath are latency-bound).
+    (V and VT C-contiguous: the transforms are dgemm products, kernels/blas.py).
 cells (1 + ns + nd + n1, 3) int64: [0] (ns, nd, 0); [1 + c] (i, j, m) of capacitance
     cell c, m its row's index among the nd distinct rows; [1 + ns + m, 0] that row's i;
     [1 + ns + nd + i, 0] 1 if row i is held at every free j.
@@ -54,13 +53,14 @@ vec (9, max(n1, n2, ns, 1)): G1, Gz, the mode systems' lower couplings, Sherman-
     [8, 0] the bound on ||M^-1|| (max norm, Pa s/kg) of the last ``factor`` (-1: not
     computed yet; ``inverse_norm``); [8, 1] 1 if the solve's preconditioner is scaled
     (``_scaling``), else 0.
-chol (max(ns, 1), max(ns, 1)): the upper Cholesky factor U of C = U^T U, and U^T below its
-    diagonal (the back substitution runs along its rows).
+chol (max(ns, 1) + 2 n2, max(ns, 1)): the upper Cholesky factor U of C = U^T U (dpotrf),
+    and U^T below its diagonal (the back substitution runs along its rows); the rows from
+    ns on are ``factor``'s scratch for the products that build C.
 """
 import numpy as np
 
 from .._jit import jit
-from .blas import matmul_into
+from .blas import matmul_into, gemm, cholesky_upper, NO_TRANSPOSE, TRANSPOSE
 from .reynolds import pressure_span, linear_residual_field
 
 #: Largest number of capacitance cells (rim cells of supply features outside held rows
@@ -188,7 +188,7 @@ def allocate(n1, n2, cells):
     """Scratch (work, vec, chol) of ``factor`` / ``solve`` for a plan's cells."""
     ns, nd = int(cells[0, 0]), int(cells[0, 1])
     return (np.zeros((10 + nd, n1, n2)), np.zeros((9, max(n1, n2, ns, 1))),
-            np.zeros((max(ns, 1), max(ns, 1))))
+            np.zeros((max(ns, 1) + 2 * n2, max(ns, 1))))
 
 
 def dummy():
@@ -366,35 +366,34 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
             for k in range(nm):
                 X[im, k] = 1.0
             _mode_solve(X, n1, nm, work, vec)
-        # C[c, d] = sum_k V[j_c, k] Tinv_k[i_c, i_d] V[j_d, k] (upper triangle, d >= c),
-        # as u . V[j_d] with u = V[j_c] * Tinv[i_c] of d's row (cells come sorted by row)
-        u = vec[7]
+        # C[c, d] = sum_k V[j_c, k] Tinv_k[i_c, i_d] V[j_d, k]: for the cells d of one
+        # row m (a contiguous run: cells come sorted by row), C[:, d] = U_m P_m^T with
+        # P[d, k] = V[j_d, k] and U_m[c, k] = P[c, k] Tinv_k[i_c, i_m], one dgemm per row
+        # (scratch: the rows of chol below C)
+        ldc = chol.shape[1]
+        tail = chol[ns:].reshape(chol[ns:].size)
+        P = tail[:ns * nm].reshape((ns, nm))
+        U = tail[ns * nm:2 * ns * nm].reshape((ns, nm))
         for c in range(ns):
-            ic = cells[1 + c, 0]
-            jc = cells[1 + c, 1]
-            m_u = -1
-            for d in range(c, ns):
-                m = cells[1 + d, 2]
-                if m != m_u:
-                    X = work[10 + m]
-                    for k in range(nm):
-                        u[k] = V[jc, k] * X[ic, k]
-                    m_u = m
-                chol[c, d] = _row_dot(u, V[cells[1 + d, 1]], 0, nm)
-        # C = U^T U, right-looking by rows (the updates run along contiguous rows)
-        for c in range(ns):
-            dg = chol[c, c]
-            if not dg > 0.0:
-                return False
-            dg = np.sqrt(dg)
-            chol[c, c] = dg
-            inv = 1.0 / dg
-            for d in range(c + 1, ns):
-                chol[c, d] *= inv
-            for d in range(c + 1, ns):
-                u = chol[c, d]
-                for q in range(d, ns):
-                    chol[d, q] -= u * chol[c, q]
+            Vc = V[cells[1 + c, 1]]
+            for k in range(nm):
+                P[c, k] = Vc[k]
+        d0 = 0
+        for m in range(nd):
+            d1 = d0
+            while d1 < ns and cells[1 + d1, 2] == m:
+                d1 += 1
+            X = work[10 + m]
+            for c in range(ns):
+                Xc = X[cells[1 + c, 0]]
+                for k in range(nm):
+                    U[c, k] = P[c, k] * Xc[k]
+            # column-major: C[:, d0:d1]^T (d1 - d0 x ns, ld ldc) = P_m U^T
+            gemm(TRANSPOSE, NO_TRANSPOSE, d1 - d0, ns, nm, P[d0], nm, U, nm, chol[0, d0:],
+                 ldc)
+            d0 = d1
+        if cholesky_upper(chol, ns) != 0:
+            return False
         # U^T below the diagonal, for the back substitution of _capacitance_correct
         for c in range(ns):
             for d in range(c + 1, ns):
@@ -482,33 +481,6 @@ def _capacitance_correct(X, V, n1, nm, cells, work, vec, chol):
     for i in range(n1):
         for k in range(nm):
             X[i, k] -= Z[i, k]
-
-
-@jit
-def _rows_times(a, m, out):
-    """out <- a m (a (n, q), m (q, k) contiguous): the mode transforms, as row updates
-    (vector operations along contiguous rows of m, not reductions, which without
-    fastmath are latency-bound), two rows of ``a`` per pass over m (an odd last row
-    pairs with itself, adding zeros)."""
-    n, q = a.shape
-    k = m.shape[1]
-    for i0 in range(0, n, 2):
-        i1 = i0 + 1 if i0 + 1 < n else i0
-        x = out[i0]
-        y = out[i1]
-        for c in range(k):
-            x[c] = 0.0
-            y[c] = 0.0
-        ra = a[i0]
-        rb = a[i1]
-        for j in range(q):
-            u = ra[j]
-            w = rb[j] if i1 != i0 else 0.0
-            v = m[j]
-            for c in range(k):
-                vc = v[c]
-                x[c] += vc * u
-                y[c] += vc * w
 
 
 @jit
