@@ -52,10 +52,16 @@ S_TOTAL = 30e-6
 #: Per case: default grid (cells per segment in the angle, radial unknowns, radial scheme),
 #: the two fine grids of the Richardson reference (cell-centred; the fed regions' edges on
 #: cell faces), and the grids of ``--study``. The default is the coarsest grid of the study
-#: whose net F_z, M_x and M_y are each within 1 % of the reference.
+#: whose net F_z, M_x and M_y are each within 1 % of the reference (for two-phase films;
+#: ``grid_half_sommerfeld`` from that model's own study).
 CASES = {
     "bench": dict(
         grid=(20, 14, "nodes"), ref=((80, 24), (160, 48)),
+        # half-Sommerfeld's own study (--cavitation half-sommerfeld --study, session 13):
+        # 20 x 11 nodes within 0.71 % (F_z 0.66, M_x 0.71, M_y 0.54 %), 20 x 8 not (1.05 %);
+        # the 10 x 12 cells grid passes too but by cancellation (its angular refinement
+        # moves the error from 0.36 % to 1.02 % and on to 1.29 %)
+        grid_half_sommerfeld=(20, 11, "nodes"),
         # feed edges at 2.25 / 6.75 deg of 45: faces on them for n_phi = 20 k; feed radius
         # 8 mm of 6-12: on a face for n_r = 3 k (cells) or a node for n_r + 1 = 3 k (nodes).
         # Even n_r: the shared multigrid coarsens only even sizes (odd n_r >= ~20 stalls).
@@ -86,6 +92,13 @@ CASES = {
                (32, 8, "nodes"), (32, 10, "nodes"), (40, 10, "nodes"), (32, 20, "nodes"),
                (40, 13, "nodes", "aligned")]),
 }
+
+
+def default_grid(case, cavitation):
+    """(n_phi per segment, n_r, radial scheme) of the case for a cavitation model: the
+    model's own study where one was made (``grid_<model>``), else the two-phase one."""
+    c = CASES[case]
+    return c.get("grid_" + cavitation.replace("-", "_"), c["grid"])
 
 
 def bench_geometry():
@@ -260,9 +273,10 @@ def main():
     global CAVITATION
     CAVITATION = a.cavitation
     c = CASES[a.case]
-    n_phi = a.n_phi or c["grid"][0]
-    n_r = a.n_r or c["grid"][1]
-    radial = a.radial or c["grid"][2]
+    grid = default_grid(a.case, CAVITATION)
+    n_phi = a.n_phi or grid[0]
+    n_r = a.n_r or grid[1]
+    radial = a.radial or grid[2]
     ref, fine = reference(a.case)
     v = loads(n_phi, n_r, radial, a.case, a.tol)
     e = _err(v, ref)
