@@ -389,8 +389,9 @@ def factor(g1, g2, fixed, basis, cells, work, vec, chol):
                 for k in range(nm):
                     U[c, k] = P[c, k] * Xc[k]
             # column-major: C[:, d0:d1]^T (d1 - d0 x ns, ld ldc) = P_m U^T
-            gemm(TRANSPOSE, NO_TRANSPOSE, d1 - d0, ns, nm, P[d0], nm, U, nm, chol[0, d0:],
-                 ldc)
+            if gemm(TRANSPOSE, NO_TRANSPOSE, d1 - d0, ns, nm, P[d0], nm, U, nm,
+                    chol[0, d0:], ldc) != 0:
+                return False     # no BLAS: the line-multigrid solver serves the film
             d0 = d1
         if cholesky_upper(chol, ns) != 0:
             return False
