@@ -111,6 +111,42 @@ def test_linear_source_is_the_cell_balance_minus_poiseuille():
     assert np.all(b[~free] == p[~free])
 
 
+@pytest.mark.parametrize("edges", [("open", "open"), ("sealed", "open")])
+def test_branch_free_kernels_equal_the_cell_by_cell_ones_bit_for_bit(edges):
+    """The full-film specialisations of kernels/reynolds.py do the general kernels'
+    operations in the same order: filled_source_residual gives linear_source_residual's
+    b and R, mass_flows with its flow-scale scratch gives the flows and balance of the
+    cell-by-cell scales -- exactly, with a supply feature, a squeeze and a transient."""
+    from exudyn_hydro.kernels.reynolds import (linear_source_residual,
+                                               filled_source_residual, all_filled,
+                                               mass_flows)
+    geo = eh.JournalGeometry(radius=0.01, length=0.008, clearance=15e-6)
+    hole = eh.FeedHole(angle=2.0, diameter=2.5e-3, pressure=2e5)
+    f = eh.JournalFilm(geo, LUB, n_circ=24, n_axial=6, cavitation="none", supply=(hole,),
+                       edges=edges)
+    f.solve(ex=5e-6, ey=2e-6, vx=0.02, vy=-0.01, omega_journal=1500.0)
+    f.commit()
+    f.solve(ex=5.1e-6, ey=2e-6, vx=0.02, vy=-0.01, omega_journal=1500.0, dt=1e-5)
+    assert all_filled(f._F, f._F_acc)
+    n1, n2 = f._p.shape
+    p = 1e5 + 3e5 * np.random.default_rng(2).random((n1, n2))
+    args = (p, f._F, f._g1, f._c1, f._g2, f._c2, f._pb_lo, f._pb_hi, f._prm[14],
+            f._prm[15], f._a, f._h, f._hdot, f._F_acc, f._prm[13], f._fixed)
+    b0, R0, b1, R1 = (np.zeros((n1, n2)) for _ in range(4))
+    linear_source_residual(*args, b0, R0)
+    filled_source_residual(*args, b1, R1)
+    assert np.array_equal(b0, b1) and np.array_equal(R0, R1)
+    out = []
+    for S in (np.zeros((1, 1)), np.zeros((n1, n2))):
+        supply, flows = np.zeros(len(f.supply)), np.zeros(5)
+        mass_flows(*args, -1e300, supply, flows, R0.copy(), True, S)
+        out.append((supply, flows))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+    F = f._F.copy()
+    F[0, 0] = 0.9
+    assert not all_filled(F, f._F_acc)
+
+
 @pytest.mark.parametrize("n_circ, n_axial", [(64, 16), (30, 9)])
 def test_first_coarse_operator_is_galerkin_product(n_circ, n_axial):
     """The first multigrid level equals P^T A P with piecewise-constant aggregation P over
