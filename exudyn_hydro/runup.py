@@ -90,7 +90,7 @@ _FILM_ATTRS = ("film", "coupling", "bearing", "inner", "outer", "innerFilm", "ou
                "inner_film", "outer_film", "thrust", "compressor", "turbine")
 _SAME_PREFIX = ("film", "coupling", "bearing")
 #: Default absolute Newton tolerance of the run-up steps per newton of total weight.
-ABSOLUTE_TOLERANCE_WEIGHT = 1e-5
+ABSOLUTE_TOLERANCE_WEIGHT = 1e-4
 #: Tolerance (s) on the time of an Exudyn restart file against the checkpoint time: the
 #: solver accumulates t by repeated addition of h (drift ~1e-14 s over 1e4 steps).
 _TIME_SLACK = 1e-9
@@ -167,11 +167,15 @@ class RunUpSettings:
         initial one) and the static solve's tolerance (against the total weight).
     absoluteTolerance : float or None
         Absolute Newton tolerance (N) of the run-up steps; None: ``ABSOLUTE_TOLERANCE_WEIGHT``
-        (1e-5) times the total weight of the rotor object (rotor and bearing bodies; at
-        9.81 m/s^2 if the model has no gravity). On the film benches (scripts/
-        bench_bearings.py, 300 steps after a violent release) this cut film solves per
-        step by 20-25 % against 1e-6 N and moved the trajectory by 1e-5 of the
-        clearance, 15-100 times less than halving the time step does.
+        (1e-4) times the total weight of the rotor object (rotor and bearing bodies; at
+        9.81 m/s^2 if the model has no gravity). Chosen against the time-step error
+        (scripts/bench_bearings.py --reference; README, Benchmarks, session 14): on the
+        semi-floating-ring bench (half-Sommerfeld films, 400 steps after a release) 1e-4
+        moves the trajectory by 2.4e-9 m from a tight-Newton reference (1e-5: 3.1e-10 m)
+        where halving the time step moves it by 3.0e-7 m over the last 200 steps, and
+        cuts the force calls per step from 3.51 to 2.52; the Jeffcott bench moves by
+        1.9e-9 m against 2.6e-7 m; the fine V3 run-up's onset (0.3 s) is the same to
+        the last digit.
     maxModifiedNewtonIterations : int
         Modified-Newton iterations before Exudyn renews the Jacobian (and, beyond them,
         at every further iteration of the step); ``RotorSimulationSettings``' default 3.

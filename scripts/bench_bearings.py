@@ -159,7 +159,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
     AddStepFunction(mbs, postStep=post)
     mbs.Assemble()
     newton = dict(newton or {})
-    # the run-up driver's settings: absolute tolerance 1e-5 x weight, rho_inf 0.6
+    # the run-up driver's settings: absolute tolerance 1e-4 x weight, rho_inf 0.6
     newton.setdefault("absoluteTolerance", default_absolute_tolerance(mbs, model))
     newton.setdefault("spectralRadius", RunUpSettings().spectralRadius)
     s = RotorSimulationSettings((warmup + steps) * step_size, step_size, **newton)
@@ -196,7 +196,7 @@ def main():
     ap.add_argument("--rtol", type=float, default=None, help="relative Newton tolerance")
     ap.add_argument("--atol", type=float, default=None,
                     help="absolute Newton tolerance (N); default: the run-up driver's, "
-                         "1e-5 x the weight")
+                         "1e-4 x the weight")
     ap.add_argument("--fd", choices=("central", "forward"), default="forward",
                     help="finite-difference scheme of the film Jacobians")
     ap.add_argument("--film-tol", type=float, default=None,

@@ -135,7 +135,7 @@ CHAIN_BASE_SOLVES = True
 #: a state Newton leaves) to it times PREDICTOR_FACTOR; the Jacobian's difference columns
 #: and their base point keep the film tolerance (a difference needs the accuracy).
 #: Inexact Newton: a residual needs the accuracy that Newton's absolute tolerance asks of
-#: it (1e-5 of the weight in the run-up driver), not more; run-up trajectories do not
+#: it (1e-4 of the weight in the run-up driver), not more; run-up trajectories do not
 #: change between film tolerances 1e-9 and 1e-6 (ONLINE_FILM_TOLERANCE). The accuracy
 #: of the factors is measured by ``scripts/bench_bearings.py --reference``.
 RESIDUAL_FACTOR = 10.0
