@@ -10,7 +10,8 @@ Kinematics: runner 2 um off centre, tilted (bench 2e-5, 1e-5 rad; turbocharger 1
 
 The timed calls follow a transient as a run-up's time steps do (``--step``, default 0.126
 rad of a synchronous precession of the runner's tilt per step, two perturbed trials and the
-step's state per step, then a commit); ``--steady`` times steady solves perturbed about a
+step's state per step, then a commit; the films form their mass balance on demand, as
+the bearing elements' do, unless ``--eager-flows``); ``--steady`` times steady solves perturbed about a
 committed state instead (the earlier protocol, which the time extrapolation of the warm
 start cannot help). Prints the median time per call and
 the errors of the net axial force and moments against a Richardson extrapolation of two fine
@@ -20,7 +21,7 @@ the grid study behind the default grids; ``--json FILE`` writes the figures.
     python scripts/bench_thrust.py [--case bench] [--n-phi 20 --n-r 14 --radial nodes]
                                    [--cavitation two-phase]
                                    [--step 0.126 | --steady] [--repeat 200] [--study]
-                                   [--json out.json]
+                                   [--eager-flows] [--json out.json]
 
 ``--n-phi`` is per segment (the ring has n_segments * n_phi cells in the angle).
 """
@@ -156,7 +157,8 @@ def reference(case):
     return f2 + (f2 - f1) / 3.0, f2
 
 
-def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None):
+def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None,
+                eager_flows=False):
     """Median wall and CPU time (s) of a warm-started solve of both films, and the mean
     iterations (both films).
 
@@ -167,8 +169,12 @@ def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None
     finite-difference column) and the step's state, then commits it; all three are timed.
     ``step=None``: steady solves perturbed about a committed steady state (the protocol
     of earlier versions; no time extrapolation of the warm start applies there).
+    ``eager_flows``: every solve forms its mass balance (a standalone film's default);
+    else as in the bearing elements, on demand (FilmHistory.flows_on_demand), which a
+    run-up never asks for.
     """
     b = bearing(n_phi, n_r, tol, radial, case)
+    b.compressor.flows_on_demand = b.turbine.flows_on_demand = not eager_flows
     u, tx, ty, om = operating_point(case)
     times, cpu, iters = [], [], []
 
@@ -268,6 +274,9 @@ def main():
     ap.add_argument("--study", action="store_true", help="print the grid study")
     ap.add_argument("--cavitation", default="two-phase",
                     choices=("two-phase", "half-sommerfeld", "jfo", "reynolds", "none"))
+    ap.add_argument("--eager-flows", action="store_true",
+                    help="form the mass balance in every solve (standalone films' default) "
+                         "instead of on demand, as the bearing elements' films do")
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     global CAVITATION
@@ -284,12 +293,13 @@ def main():
     import host_reference
     ref_before = host_reference.reference_us()
     t, it, tcpu = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case,
-                              None if a.steady else a.step)
+                              None if a.steady else a.step, a.eager_flows)
     ref_after = host_reference.reference_us()
     nseg = bearing(n_phi, n_r, a.tol, radial, a.case).turbine.geometry.n_segments
     res = dict(
         case=a.case, grid=f"2 x {nseg * n_phi} x {n_r} ({radial})", tol=a.tol,
-        protocol="steady" if a.steady else f"transient, {a.step} rad per step",
+        protocol=("steady" if a.steady else f"transient, {a.step} rad per step")
+        + (", balance in every solve" if a.eager_flows else ", balance on demand"),
         median_time_s=t, median_cpu_time_s=tcpu, mean_iterations=it, force_N=v[0],
         moment_Nm=v[1:].tolist(),
         reference=ref.tolist(), error_force=e[0], error_moment=e[1:].tolist(),

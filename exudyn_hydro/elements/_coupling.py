@@ -74,6 +74,15 @@ def apply_film_tolerance(films, tolerance):
         f.tolerance = tolerance
 
 
+def prepare_online_films(films, tolerance):
+    """Films that an element solves inside time steps: the element's tolerance (None:
+    keep the films' own) and the mass balance on demand (``FilmHistory.flows_on_demand``:
+    the loads do not need it, and nothing the elements report does)."""
+    apply_film_tolerance(films, tolerance)
+    for f in films:
+        f.flows_on_demand = True
+
+
 def registry(mbs):
     """The package's per-mbs dictionary (``mbs.sys['exudyn_hydro']``)."""
     return mbs.sys.setdefault(_REG, {})

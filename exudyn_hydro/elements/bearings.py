@@ -47,8 +47,8 @@ from ..films.supply import CircumferentialGroove
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import RotorModel, AddStepFunction, _check_station
 from ._coupling import (JournalCoupling, ThrustCoupling, CONTACT_STIFFNESS_PER_LENGTH,
-                        ONLINE_FILM_TOLERANCE, apply_film_tolerance, registry,
-                        set_supply_pressure)
+                        ONLINE_FILM_TOLERANCE, apply_film_tolerance, prepare_online_films,
+                        registry, set_supply_pressure)
 
 __all__ = ["CreateJournalBearing", "CreateSemiFloatingRingBearing",
            "CreateFullFloatingRingBearing", "CreateThrustBearing", "CreateBearingBody",
@@ -107,7 +107,7 @@ def _station_matrix(axial_offset):
 
 
 def _register(mbs, model, element, couplings, film_tolerance):
-    apply_film_tolerance([f for c in couplings for f in c.films()], film_tolerance)
+    prepare_online_films([f for c in couplings for f in c.films()], film_tolerance)
     for c in couplings:
         model.add_force(c.force, c.jacobian, threadSafe=True)
         AddStepFunction(mbs, postStep=c.post_step)

@@ -45,7 +45,8 @@ from ..films.journal import JournalFilm
 from ..films.thrust import DoubleActingThrustBearing
 from .rotor import AddStepFunction
 from ._coupling import (Coupling, JournalFilmLoads, ThrustFilmLoads, registry,
-                        ONLINE_FILM_TOLERANCE, apply_film_tolerance)
+                        ONLINE_FILM_TOLERANCE, apply_film_tolerance,
+                        prepare_online_films)
 from .bearings import _contact_stiffness
 
 __all__ = ["CreateJournalBearingConnector", "CreateThrustBearingConnector",
@@ -318,7 +319,7 @@ def CreateJournalBearingConnector(mbs, markerNumbers, film, contactStiffness=Non
     name = _default_name(mbs, name, "journalBearing")
     apply_film_tolerance((), filmTolerance)
     _claim(mbs, (film,))
-    apply_film_tolerance((film,), filmTolerance)
+    prepare_online_films((film,), filmTolerance)
     c = JournalConnectorCoupling(mbs, film, name, k_c, frictionTorque)
     return _add_connector(mbs, markers, c, name, show)
 
@@ -342,6 +343,6 @@ def CreateThrustBearingConnector(mbs, markerNumbers, bearing, frictionTorque=Tru
     name = _default_name(mbs, name, "thrustBearing")
     apply_film_tolerance((), filmTolerance)
     _claim(mbs, (bearing.compressor, bearing.turbine))
-    apply_film_tolerance((bearing.compressor, bearing.turbine), filmTolerance)
+    prepare_online_films((bearing.compressor, bearing.turbine), filmTolerance)
     c = ThrustConnectorCoupling(mbs, bearing, name, frictionTorque)
     return _add_connector(mbs, markers, c, name, show)

@@ -42,6 +42,8 @@ SEPARABLE_DEFAULT = True
 #: The separable solver's five arrays in the kernels' workspace tuple ``_mg`` (plan,
 #: cells, scratch: kernels/separable.py), between bsrc and the direct solver's scratch.
 _SEP_SLOTS = slice(13, 18)
+#: Models solved as a full film (F = 1 everywhere).
+_FULL_FILM_MODELS = frozenset((C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD))
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
 _QUADRATIC_MODELS = frozenset((C.Cavitation.TWO_PHASE, C.Cavitation.REYNOLDS,
                                C.Cavitation.JFO))
@@ -105,7 +107,7 @@ class FilmHistory:
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
                     np.zeros(shape), np.zeros(shape)) + SEP.dummy() + (
                     np.zeros(DIRECT.workspace_shape(n1, n2)), np.zeros((3, n1, n2)),
-                    np.zeros(6))
+                    np.zeros(8))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
@@ -311,10 +313,42 @@ class FilmHistory:
         check_open_unit("tolerance", tol)
         self._prm[11] = float(tol)
 
+    @property
+    def flows_on_demand(self):
+        """True: a converged solve leaves its mass balance (the edge, feature and storage
+        flows, the balance error and the normalised residual) for later; ``result()``
+        forms it from that solve's fields when asked. The loads do not need it, and on a
+        64x16 journal film it is 13 of ~80 us per solve, so the bearing elements' films
+        (which solve ~3 times per time step and report no flows) use it. A solve that
+        does not converge forms it at once (its residual goes into the error). Default
+        False: every solve forms it."""
+        return self._ext[6] != 0.0
+
+    @flows_on_demand.setter
+    def flows_on_demand(self, on):
+        self._ext[6] = 1.0 if on else 0.0
+
+    def _ensure_flows(self):
+        """Form the balance that the last solve left for later (``flows_on_demand``)."""
+        if self._ext[7] != 0.0:
+            self._balance_kernel()
+
+    def _settle_flows(self):
+        """Before the history changes: form a pending balance of a mass-conserving model,
+        whose storage term reads the accepted fraction field. (A full film's does not:
+        F = 1 in both fields, so its balance stays valid until the next solve.)"""
+        if self._ext[7] != 0.0 and self.model not in _FULL_FILM_MODELS:
+            self._balance_kernel()
+
+    def _balance_kernel(self):
+        """Call the film kernel's on-demand balance (subclasses)."""
+        raise NotImplementedError
+
     def commit(self):
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
+        self._settle_flows()
         self._p_prev[2] = self._p_prev[1]
         self._p_prev[1] = self._p_prev[0]
         self._p_prev[0] = self._p_acc
@@ -379,6 +413,7 @@ class FilmHistory:
 
     def reset(self):
         """Forget the history: ambient pressure (supply pressure in feeds), full film."""
+        self._settle_flows()
         self._p_acc[:] = self.p_ambient
         fed = self._fixed >= 0
         self._p_acc[fed] = self._pfix[fed]
@@ -425,6 +460,7 @@ class FilmHistory:
 
     def set_state(self, state):
         """Restore a state returned by ``get_state`` (checkpoint / resume)."""
+        self._settle_flows()
         self._p_acc[:] = state["pressure"]
         self._F_acc[:] = state["fraction"]
         self.set_temperature(state["temperature"])

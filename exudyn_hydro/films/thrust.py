@@ -30,7 +30,7 @@ import numpy as np
 from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
-from ..kernels.thrust_film import thrust_step
+from ..kernels.thrust_film import thrust_step, thrust_flows
 from ..kernels.thrust_gap import COEF_ROWS, thrust_coefficients
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
@@ -609,9 +609,17 @@ class ThrustFilm(FilmHistory):
         self._check_status(kin)
         return self.out
 
+    def _balance_kernel(self):
+        mg = self._mg
+        thrust_flows(self._prm, self._p, self._F, self._g1, self._c1, self._g2, self._c2,
+                     self._pb_lo, self._pb_hi, self._a, self._h, self._hdot, self._F_acc,
+                     self._fixed, self._w1, self._stats, self._supply_out, self.out, mg[11],
+                     mg[12], mg[15], self._ext)
+
     # ------------------------------------------------------------------ results
     def result(self):
         """ThrustResult of the last solve (copies the fields)."""
+        self._ensure_flows()
         o = self.out
         return ThrustResult(
             force=o[K.OUT_FZ], moment=o[[K.OUT_MX, K.OUT_MY]].copy(),

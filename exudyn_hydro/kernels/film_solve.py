@@ -314,7 +314,9 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     clears the flag.
     stats <- (iterations, relative update, residual, converged); flows <- (outflow at
     j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
-    flow fed by supply feature k (kg/s).
+    flow fed by supply feature k (kg/s) (film_balance). ext[6] != 0: a converged solve
+    leaves the balance for later (ext[7] <- 2 if the separable CG converged, else 1;
+    0 when the balance was formed here; FilmHistory.flows_on_demand).
     """
     n1, n2 = p.shape
     model = int(prm[7])
@@ -449,6 +451,25 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             if stats[3] == 1.0 or not (early or lim < max_iter):
                 break
         stats[0] = used
+    if ext[6] == 0.0 or stats[3] != 1.0:
+        film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
+                     supply_out, flows, R, bsrc, sw, stats, done)
+        ext[7] = 0.0
+    else:
+        # the balance on demand (FilmHistory.flows_on_demand): what it needs stays in the
+        # workspace until the next solve; a converged CG's residual in sw[3] among it
+        ext[7] = 2.0 if done else 1.0
+
+
+@jit
+def film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
+                 supply_out, flows, R, bsrc, sw, stats, done):
+    """Mass flows and balance of the last solve (reynolds.mass_flows) into ``flows`` and
+    ``supply_out`` (kg/s), its normalised residual into stats[2]; ``done``: the solve
+    converged by the separable CG, whose residual and scratch (sw[3], sw[4]) are at hand.
+    Valid until the workspace's next solve (bsrc, R, F_acc and 1/dt = prm[13] as that
+    solve left them)."""
+    model = int(prm[7])
     p_skip = prm[2] if model == MODEL_REYNOLDS else -1e300
     full_film = model != MODEL_TWO_PHASE and model != MODEL_REYNOLDS and model != MODEL_JFO
     balances = R
@@ -462,7 +483,6 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     # scratch for the flow scales: the conjugate-gradient solve's, free once it converged
     # (sw[4], its last preconditioned residual); else none
     scales = sw[4] if done else R[:1, :1]
-    mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot, F_acc,
-               inv_dt, fixed, p_skip, supply_out, flows, balances, full_film, scales)
+    mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, prm[14], prm[15], a_st, h, hdot, F_acc,
+               prm[13], fixed, p_skip, supply_out, flows, balances, full_film, scales)
     stats[2] = flows[4]
-
