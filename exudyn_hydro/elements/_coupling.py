@@ -32,6 +32,7 @@ import numpy as np
 from .._checks import check_open_unit
 from .. import constants as C
 from ..films._base import FilmConvergenceError
+from ..kernels import coupling_maps as CM
 
 #: Relative position step of the film Jacobian (-, of the clearance).
 POSITION_STEP = 1e-5
@@ -88,45 +89,12 @@ def registry(mbs):
     return mbs.sys.setdefault(_REG, {})
 
 
-def smooth_penalty(d, k, delta):
-    """C1 penalty force (N) and its slope (N/m) for a penetration d (m).
-
-    0 for d <= 0, k d^2 / (2 delta) for 0 < d < delta, k (d - delta / 2) beyond: the force
-    and its first derivative are continuous (a kinked penalty stalls Newton).
-    """
-    if d <= 0.0:
-        return 0.0, 0.0
-    if d < delta:
-        return 0.5 * k * d * d / delta, k * d / delta
-    return k * (d - 0.5 * delta), k
-
-
 def edge_contact(kin, f, clearance, half_length, k, delta):
-    """Add the solid-contact loads on the journal to f[0:4] (Fx, Fy, Mx, My).
-
-    The journal axis is tested at the two film edges z = -+L/2, where its centre sits at
-    (ex + z phi_y, ey - z phi_x); each edge carries half the stiffness k (N/m) against the
-    penetration |e(z)| - c. A force F at axial position z gives the moments
-    (Mx, My) = (-z Fy, z Fx).
-    """
-    ex, ey, px, py = kin[:4].tolist()    # floats: numpy scalars are slower here
-    r_contact = clearance - CONTACT_ONSET * delta
-    # |e(z)| <= |x| + |y| at both edges: most calls are far from contact
-    if abs(ex) + abs(ey) + half_length * (abs(px) + abs(py)) <= r_contact:
-        return
-    for z in (-half_length, half_length):
-        x = ex + z * py
-        y = ey - z * px
-        r = math.hypot(x, y)
-        if r <= r_contact:
-            continue
-        fn, _ = smooth_penalty(r - r_contact, 0.5 * k, delta)
-        fx = -fn * x / r
-        fy = -fn * y / r
-        f[0] += fx
-        f[1] += fy
-        f[2] -= z * fy
-        f[3] += z * fx
+    """Add the solid-contact loads on the journal to f[0:4] (Fx, Fy, Mx, My; N, N m): the
+    C1 penalty of kernels/coupling_maps.py, each film edge carrying half the stiffness k
+    (N/m) against the penetration beyond CONTACT_ONSET smoothing lengths ``delta`` (m)
+    inside the clearance (m); half_length (m)."""
+    CM.edge_contact(kin, f, clearance, half_length, k, delta, CONTACT_ONSET)
 
 
 _HELD_KEY = "heldDifferences"
@@ -292,16 +260,23 @@ class Coupling:
         self.solve_time += wall
         self.solve_cpu += (time.thread_time() - c0) if threaded else wall
         self.n_solves += 1
-        for f in self.films():
+        for f in self._film_list():
             self.iterations += int(f.out[f._OUT_ITER])
         return out
+
+    def _film_list(self):
+        """The element's films, listed once (they are fixed once the element exists)."""
+        fl = self.__dict__.get("_films_t")
+        if fl is None:
+            fl = self._films_t = tuple(self.films())
+        return fl
 
     def _loose_films(self):
         """The element's films that take the residual tolerances (not the complementarity
         models): fixed once the element exists, so listed once."""
         lf = self.__dict__.get("_loose")
         if lf is None:
-            lf = self._loose = tuple(f for f in self.films()
+            lf = self._loose = tuple(f for f in self._film_list()
                                      if f.model not in _COMPLEMENTARITY)
         return lf
 
@@ -391,7 +366,7 @@ class Coupling:
         """After a base solve inside ``held_differences``: the step's following solves
         start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them)."""
         if self.chain and CHAIN_BASE_SOLVES and self._reg.get(_HELD_KEY, False):
-            for f in self.films():
+            for f in self._film_list():
                 f.hold_start()
 
     def _base_solve(self, t):
@@ -403,12 +378,12 @@ class Coupling:
             # continuation of the last base solve's Newton iterations
             self._calls_in_step = 0
             self._t_base = t
-            for f in self.films():
+            for f in self._film_list():
                 f.release_start()
         if self.chain and self._reg.get(_HELD_KEY, False):
             factor = PREDICTOR_FACTOR if self._calls_in_step == 0 else RESIDUAL_FACTOR
             if self._calls_in_step > 0 and not self._chain_is_nearer(t):
-                for f in self.films():
+                for f in self._film_list():
                     f.release_start()
         self._tol_factor = factor
         try:
@@ -545,6 +520,8 @@ class JournalFilmLoads:
         self._kin = np.zeros(11)
         self._kin_base = np.zeros(11)
         self._frel = np.zeros(6)
+        # generalised-force map (no local dofs here; a rotor coupling sets its own)
+        self.B = np.zeros((0, 6))
 
     def films(self):
         return (self.film,)
@@ -556,14 +533,13 @@ class JournalFilmLoads:
         return self.film.solve_kin(self._kin, dt)
 
     def _film_loads(self, t, dt):
-        """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb)."""
+        """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb),
+        and their generalised forces B frel into self._f."""
         out = self._timed_solve(t, dt)
-        fr = self._frel
-        fr[:] = out[0:6]
-        if self.contact_stiffness > 0.0:
-            edge_contact(self._kin, fr, self.clearance, self.half_length,
-                         self.contact_stiffness, self.contact_delta)
-        return fr
+        CM.journal_generalized_loads(out, self.B, self._kin, self.clearance,
+                                     self.half_length, self.contact_stiffness,
+                                     self.contact_delta, CONTACT_ONSET, self._frel, self._f)
+        return self._frel
 
 
 class JournalCoupling(JournalFilmLoads, Coupling):
@@ -593,8 +569,8 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         self.A = np.ascontiguousarray(A, dtype=float)
         n = self.n_local
         self.journal_spin = journal_spin
-        self._sj = journal_spin if isinstance(journal_spin, (int, np.integer)) else -1
-        self._sb = bore_spin if bore_spin is not None else -1
+        self._sj = int(journal_spin) if isinstance(journal_spin, (int, np.integer)) else -1
+        self._sb = int(bore_spin) if bore_spin is not None else -1
         self._rotor_spin = journal_spin == "rotor"
         self.B = np.zeros((n, 6))
         self.B[:, :4] = self.A.T
@@ -603,29 +579,13 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         if self._sb >= 0:
             self.B[self._sb, 5] = 1.0
         self._f_base = np.zeros(6)
-        self._ql = np.zeros(n)
-        self._vl = np.zeros(n)
-        # views of the kinematics that the gather writes into (slicing costs per call)
-        self._kin_q = self._kin[0:4]
-        self._kin_v = self._kin[4:8]
+        self._spin_code = CM.SPIN_ROTOR if self._rotor_spin else self._sj
 
     def _set_kin(self, t, q, q_t):
-        ql, vl, kin = self._ql, self._vl, self._kin
-        q.take(self.dofs, out=ql)
-        q_t.take(self.dofs, out=vl)
-        np.dot(self.A, ql, out=self._kin_q)
-        np.dot(self.A, vl, out=self._kin_v)
-        if self._rotor_spin:
-            kin[8] = self.model.speed_profile.omega(t)
-        elif self._sj >= 0:
-            kin[8] = vl[self._sj]
-        else:
-            kin[8] = 0.0
-        if self._sb >= 0:
-            kin[9] = vl[self._sb]
-            kin[10] = ql[self._sb]
-        else:
-            kin[9] = kin[10] = 0.0
+        """Film kinematics from the rotor coordinates q, q_t (float arrays; m, rad)."""
+        omega = self.model.speed_profile.omega(t) if self._rotor_spin else 0.0
+        CM.journal_kinematics(q, q_t, self.dofs, self.A, omega, self._spin_code, self._sb,
+                              self._kin)
 
     def _loads(self, t, dt):
         return self._film_loads(t, dt)
@@ -641,9 +601,7 @@ class JournalCoupling(JournalFilmLoads, Coupling):
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
-        fr = self._base_solve(t)
-        self._f_base[:] = fr
-        np.dot(self.B, fr, out=self._f)
+        self._f_base[:] = self._base_solve(t)     # _film_loads also formed self._f
         return self.dofs, self._f
 
     def jacobian(self, t, q, q_t):
@@ -708,8 +666,7 @@ class ThrustFilmLoads:
         self.bearing.commit()
 
     def _solve(self, dt):
-        k = self._kin
-        return self.bearing.solve_kin(k[0], k[1], k[2], k[3], k[4], k[5], k[6], 0.0, dt)
+        return self.bearing.solve_runner(self._kin, dt)
 
 
 class ThrustCoupling(ThrustFilmLoads, Coupling):
@@ -725,19 +682,13 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     def __init__(self, model, bearing, name, dofs):
         super().__init__(model, name, dofs)
         self._setup_bearing(bearing)
-        self._fl = np.zeros(3)
-        self._ql = np.zeros(3)
-        self._vl = np.zeros(3)
         r = bearing.turbine.geometry.r_out
         self._scale = (bearing.total_clearance, r)
 
     def _set_kin(self, t, q, q_t):
-        q.take(self.dofs, out=self._ql)
-        q_t.take(self.dofs, out=self._vl)
-        k = self._kin
-        k[0:3] = self._ql       # dofs ordered uz, phi_x, phi_y
-        k[3:6] = self._vl
-        k[6] = self.model.speed_profile.omega(t)
+        # dofs ordered uz, phi_x, phi_y
+        CM.thrust_kinematics(q, q_t, self.dofs, self.model.speed_profile.omega(t),
+                             self._kin)
 
     def _loads(self, t, dt):
         """Net axial force and tilting moments on the runner (N, N m)."""

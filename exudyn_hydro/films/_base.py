@@ -11,7 +11,7 @@ from ..kernels import multigrid as MG
 from ..kernels import direct as DIRECT
 from ..kernels import separable as SEP
 from ..kernels.film_solve import build_full_film_operator, third_difference
-from ..kernels.extrapolation import extrapolation_weights as _lagrange
+from ..kernels.extrapolation import extrapolation_weights as _lagrange, shift_history
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
 #: slowed down (its state drifts from the current one).
@@ -117,6 +117,7 @@ class FilmHistory:
         self._p_hold = np.empty(shape)
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
+        self._hold_fresh = False  # and (_p, _F) still equal them (hold_start)
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
         self._dt_before = float("inf")     # the accepted step before that one
@@ -159,6 +160,7 @@ class FilmHistory:
     def _check_status(self, kin):
         """Turn the kernel's status into a ValueError / FilmConvergenceError."""
         self._solved = True
+        self._hold_fresh = False
         self._fell_back = self._frozen is not None and self._ext[1] == 0.0
         if self._fell_back:
             # the solve fell back to an operator of its own state: put the frozen one back,
@@ -200,6 +202,9 @@ class FilmHistory:
         self._p_hold[:] = self._p
         self._F_hold[:] = self._F
         self._held = True
+        # the trial fields equal the held ones until a solve (or a caller, through
+        # held_pressure) changes either: a held solve right after need not copy them back
+        self._hold_fresh = True
 
     @property
     def held(self):
@@ -211,6 +216,7 @@ class FilmHistory:
         """The pressure field (Pa) that held solves start from (``hold_start``), in place:
         a caller may write a predicted start into it (the difference columns of
         ``elements._coupling``)."""
+        self._hold_fresh = False
         return self._p_hold
 
     def release_start(self):
@@ -221,19 +227,21 @@ class FilmHistory:
     def _prepare_step(self, dt):
         """Set 1/dt and the warm-start extrapolation factor of the next solve."""
         if self._held:
-            self._p[:] = self._p_hold
-            self._F[:] = self._F_hold
+            if not self._hold_fresh:
+                self._p[:] = self._p_hold
+                self._F[:] = self._F_hold
             self._ext[3] = 1.0
-        self._prm[13] = 0.0 if dt == math.inf else 1.0 / dt
-        self._dt_trial = float(dt)
-        order = self._extrapolation_order()
+        order = self.extrapolate
+        order = self._default_order if order is True else int(order)
         if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
             order = 2
         # the weights depend on the history only through commits (which clear the key),
-        # so the solves of one time step compute them once
+        # and 1/dt on dt, so the solves of one time step set them once
         key = (order, dt)
         if key == self._ext_key:
             return
+        self._prm[13] = 0.0 if dt == math.inf else 1.0 / dt
+        self._dt_trial = float(dt)
         self._ext_key = key
         ext = self._ext
         ext[0], ext[2], ext[4] = _lagrange(order, self._n_commits, float(dt),
@@ -249,8 +257,14 @@ class FilmHistory:
         """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""
         order = self.extrapolate
         if order is True:
-            return 2 if self.model in _QUADRATIC_MODELS else 3
+            return self._default_order
         return int(order)
+
+    @property
+    def _default_order(self):
+        """The order of ``extrapolate=True``: quadratic for the models in
+        _QUADRATIC_MODELS, cubic for the full films."""
+        return 2 if self.model in _QUADRATIC_MODELS else 3
 
     @property
     def direct(self):
@@ -349,11 +363,7 @@ class FilmHistory:
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
         self._settle_flows()
-        self._p_prev[2] = self._p_prev[1]
-        self._p_prev[1] = self._p_prev[0]
-        self._p_prev[0] = self._p_acc
-        self._p_acc[:] = self._p
-        self._F_acc[:] = self._F
+        shift_history(self._p, self._F, self._p_acc, self._F_acc, self._p_prev)
         self._dt_before2 = self._dt_before
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
@@ -496,10 +506,12 @@ class FilmHistory:
 
     @property
     def pressure(self):
-        """Absolute pressure field of the last solve (Pa)."""
+        """Absolute pressure field of the last solve (Pa), in place."""
+        self._hold_fresh = False        # a caller may write into it
         return self._p
 
     @property
     def fraction(self):
-        """Lubricant fraction field of the last solve (-)."""
+        """Lubricant fraction field of the last solve (-), in place."""
+        self._hold_fresh = False
         return self._F

@@ -32,6 +32,7 @@ from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step, thrust_flows
 from ..kernels.thrust_gap import COEF_ROWS, thrust_coefficients
+from ..kernels.double_acting import split_runner, net_loads
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
 
@@ -681,38 +682,29 @@ class DoubleActingThrustBearing:
         self.total_clearance = float(total_clearance)
         self._kc = np.zeros(8)
         self._kt = np.zeros(8)
+        self._kr = np.zeros(7)
         self.out = np.zeros(5)  #: net F_z, M_x, M_y, torque, h_min of the last solve
 
     def solve_kin(self, u, tilt_x, tilt_y, vu, wx, wy, omega, omega_carrier=0.0, dt=math.inf):
         """Hot path: solve both films; returns ``out`` = (F_z, M_x, M_y, torque, h_min)."""
-        s2 = 0.5 * self.total_clearance
-        kt = self._kt
-        kt[0] = s2 + u
-        kt[1] = tilt_x
-        kt[2] = tilt_y
-        kt[3] = vu
-        kt[4] = wx
-        kt[5] = wy
-        kt[6] = omega
-        kt[7] = omega_carrier
-        kc = self._kc
-        kc[0] = s2 - u
-        kc[1] = -tilt_x
-        kc[2] = -tilt_y
-        kc[3] = -vu
-        kc[4] = -wx
-        kc[5] = -wy
-        kc[6] = omega
-        kc[7] = omega_carrier
-        oc = self.compressor.solve_kin(kc, dt)
-        ot = self.turbine.solve_kin(kt, dt)
-        o = self.out
-        o[0] = ot[K.OUT_FZ] - oc[K.OUT_FZ]
-        o[1] = ot[K.OUT_MX] - oc[K.OUT_MX]
-        o[2] = ot[K.OUT_MY] - oc[K.OUT_MY]
-        o[3] = ot[K.OUT_TR] + oc[K.OUT_TR]
-        o[4] = min(ot[K.OUT_HMIN], oc[K.OUT_HMIN])
-        return o
+        k = self._kr
+        k[0] = u
+        k[1] = tilt_x
+        k[2] = tilt_y
+        k[3] = vu
+        k[4] = wx
+        k[5] = wy
+        k[6] = omega
+        return self.solve_runner(k, dt, omega_carrier)
+
+    def solve_runner(self, kin, dt=math.inf, omega_carrier=0.0):
+        """Hot path: solve both films for the runner kinematics ``kin`` (u, tilt_x, tilt_y,
+        vu, wx, wy, omega; m, rad, m/s, rad/s); returns ``out`` as ``solve_kin``."""
+        split_runner(kin, 0.5 * self.total_clearance, omega_carrier, self._kc, self._kt)
+        oc = self.compressor.solve_kin(self._kc, dt)
+        ot = self.turbine.solve_kin(self._kt, dt)
+        net_loads(oc, ot, self.out)
+        return self.out
 
     def solve(self, u=0.0, tilt_x=0.0, tilt_y=0.0, vu=0.0, wx=0.0, wy=0.0, omega=0.0,
               omega_carrier=0.0, dt=math.inf):

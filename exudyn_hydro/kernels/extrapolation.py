@@ -54,3 +54,21 @@ def extrapolation_weights(order, n_commits, dt, h1, h2, h3):
     c2 = c3 - L2
     c1 = c2 - L1
     return c1, c2, c3
+
+
+@jit
+def shift_history(p, F, p_acc, F_acc, p_prev):
+    """Commit the trial fields: the accepted pressures move one place back in the history
+    (p_prev[2] <- p_prev[1] <- p_prev[0] <- p_acc), then p_acc <- p and F_acc <- F
+    (Pa, -). One call instead of five numpy copies at every film's commit."""
+    n1, n2 = p.shape
+    h0 = p_prev[0]
+    h1 = p_prev[1]
+    h2 = p_prev[2]
+    for i in range(n1):
+        for j in range(n2):
+            h2[i, j] = h1[i, j]
+            h1[i, j] = h0[i, j]
+            h0[i, j] = p_acc[i, j]
+            p_acc[i, j] = p[i, j]
+            F_acc[i, j] = F[i, j]

@@ -1,0 +1,126 @@
+"""The maps between a rotor's coordinates and one journal film, and the journal's solid contact.
+
+A journal coupling (elements._coupling) sees its local coordinates q[dofs] through a
+constant matrix A (4 x n_local): the film's relative kinematics are
+(ex, ey, phi_x, phi_y) = A q[dofs] and (vx, vy, wx, wy) = A q_t[dofs] (m, rad, m/s,
+rad/s); by virtual work the generalised forces are f = B (Fx, Fy, Mx, My, T_journal,
+T_bore) with B = [A^T, e_spin_journal, e_spin_bore] (N, N m). Each is one numba call per
+force evaluation, in place of the four to six numpy calls on 4- to 11-element arrays that
+took ~10 us of the interpreter's time per film and call.
+
+Solid contact of the journal on its bore edges (C1 penalty: a kinked one stalls Newton):
+the journal axis is tested at the two film edges z = -+L/2, where its centre sits at
+(ex + z phi_y, ey - z phi_x); each edge carries half the stiffness k (N/m) against the
+penetration |e(z)| - (c - onset delta), with the penalty
+0 for d <= 0, k d^2 / (2 delta) for 0 < d < delta, k (d - delta / 2) beyond. A force F at
+axial position z gives the moments (Mx, My) = (-z Fy, z Fx).
+"""
+import math
+
+from .._jit import jit
+
+#: Spin index meaning "the journal spins at the rotor's prescribed speed".
+SPIN_ROTOR = -2
+
+
+@jit
+def smooth_penalty(d, k, delta):
+    """C1 penalty force (N) and its slope (N/m) for a penetration d (m); see the module
+    docstring."""
+    if d <= 0.0:
+        return 0.0, 0.0
+    if d < delta:
+        return 0.5 * k * d * d / delta, k * d / delta
+    return k * (d - 0.5 * delta), k
+
+
+@jit
+def edge_contact(kin, f, clearance, half_length, k, delta, onset):
+    """Add the solid-contact loads on the journal to f[0:4] (Fx, Fy, Mx, My; N, N m).
+
+    kin: the film kinematics (ex, ey, phi_x, phi_y first; m, rad); clearance, half_length
+    (m); k: contact stiffness (N/m); delta: smoothing length (m); the penalty starts
+    ``onset`` smoothing lengths inside the clearance."""
+    ex = kin[0]
+    ey = kin[1]
+    px = kin[2]
+    py = kin[3]
+    r_contact = clearance - onset * delta
+    # |e(z)| <= |x| + |y| at both edges: most calls are far from contact
+    if abs(ex) + abs(ey) + half_length * (abs(px) + abs(py)) <= r_contact:
+        return
+    for side in range(2):
+        z = -half_length if side == 0 else half_length
+        x = ex + z * py
+        y = ey - z * px
+        r = math.hypot(x, y)
+        if r <= r_contact:
+            continue
+        fn, _ = smooth_penalty(r - r_contact, 0.5 * k, delta)
+        fx = -fn * x / r
+        fy = -fn * y / r
+        f[0] += fx
+        f[1] += fy
+        f[2] -= z * fy
+        f[3] += z * fx
+
+
+@jit
+def journal_kinematics(q, q_t, dofs, A, omega, spin_journal, spin_bore, kin):
+    """Film kinematics kin (11, journal_gap's layout) from the coordinates q, q_t (m, rad,
+    m/s, rad/s) at the local dofs: positions and rates by A; the journal's spin
+    kin[8] = omega (rad/s) if spin_journal == SPIN_ROTOR, the rate of local dof
+    spin_journal if >= 0, else 0; the bore's spin rate and angle kin[9], kin[10] from
+    local dof spin_bore if >= 0, else 0."""
+    n = dofs.shape[0]
+    for r in range(4):
+        s = 0.0
+        v = 0.0
+        for c in range(n):
+            d = dofs[c]
+            a = A[r, c]
+            s += a * q[d]
+            v += a * q_t[d]
+        kin[r] = s
+        kin[4 + r] = v
+    if spin_journal == SPIN_ROTOR:
+        kin[8] = omega
+    elif spin_journal >= 0:
+        kin[8] = q_t[dofs[spin_journal]]
+    else:
+        kin[8] = 0.0
+    if spin_bore >= 0:
+        kin[9] = q_t[dofs[spin_bore]]
+        kin[10] = q[dofs[spin_bore]]
+    else:
+        kin[9] = 0.0
+        kin[10] = 0.0
+
+
+@jit
+def journal_generalized_loads(out, B, kin, clearance, half_length, k, delta, onset, frel,
+                              f):
+    """frel <- the film loads out[0:6] (Fx, Fy, Mx, My, T_journal, T_bore) plus the edge
+    contact (k > 0, see edge_contact); f <- B frel, the generalised forces on the local
+    dofs (N, N m)."""
+    for r in range(6):
+        frel[r] = out[r]
+    if k > 0.0:
+        edge_contact(kin, frel, clearance, half_length, k, delta, onset)
+    n = f.shape[0]
+    for c in range(n):
+        s = 0.0
+        for r in range(6):
+            s += B[c, r] * frel[r]
+        f[c] = s
+
+
+@jit
+def thrust_kinematics(q, q_t, dofs, omega, kin):
+    """Runner kinematics kin (7: uz, tilt_x, tilt_y, their rates, omega) of a thrust
+    coupling from the coordinates q, q_t at its three local dofs (uz, phi_x, phi_y; m,
+    rad, m/s, rad/s) and the rotor speed omega (rad/s)."""
+    for r in range(3):
+        kin[r] = q[dofs[r]]
+        kin[3 + r] = q_t[dofs[r]]
+    kin[6] = omega
