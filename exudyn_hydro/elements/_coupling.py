@@ -208,6 +208,7 @@ class Coupling:
         # film index -> (base field, dp/dk per kinematics entry, entry known), see
         # _column_predictors
         self._sens = {}
+        self._scale_buf = None      # the kinematics' units (_chain_is_nearer)
         self.error = None
 
     # -- subclass interface -------------------------------------------------------
@@ -238,10 +239,12 @@ class Coupling:
         t0 = time.perf_counter()
         loose = self._tol_factor
         films = self._loose_films() if loose != 1.0 else ()
-        tols = [f._prm[11] for f in films] if films else ()
+        tols = []
+        for f in films:
+            tol = f._prm.item(11)       # a float: numpy scalars are slower here
+            tols.append(tol)
+            f._prm[11] = max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE))
         try:
-            for f, tol in zip(films, tols):
-                f._prm[11] = max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE))
             out = self._solve(dt)
         except FilmConvergenceError as e:
             msg = self._fail_message(t, e)
@@ -261,7 +264,7 @@ class Coupling:
         self.solve_cpu += (time.thread_time() - c0) if threaded else wall
         self.n_solves += 1
         for f in self._film_list():
-            self.iterations += int(f.out[f._OUT_ITER])
+            self.iterations += int(f.out.item(f._OUT_ITER))
         return out
 
     def _film_list(self):
@@ -392,7 +395,8 @@ class Coupling:
             self._tol_factor = 1.0
         self._base_tol = factor
         self._calls_in_step += 1
-        self._kin_base[:] = self._kin
+        # the base keeps these kinematics; the next gather overwrites all of _kin
+        self._kin, self._kin_base = self._kin_base, self._kin
         self._last_is_base = True
         self.n_base += 1
         self._held_base()
@@ -401,7 +405,7 @@ class Coupling:
     def _chain_is_nearer(self, t):
         """True if the kinematics self._kin lie nearer the last base solve's than the
         accepted ones extrapolated linearly to t (the history's warm start), in the
-        film's own scales (``_kin_scale``): the nearer start is the better one. At the
+        film's own scales (``_fill_kin_scale``): the nearer start is the better one. At the
         integrator's predictor the extrapolation often is (Jeffcott bench: from the
         history 6.6 iterations, from the predictor's solve 8.0); in a violent start
         neither is near, and Newton's iterates jump about."""
@@ -414,21 +418,16 @@ class Coupling:
         if self._kin_acc_prev is not None and 0.0 < h <= 2.0 * self._dt_acc:
             w = h / self._dt_acc
             kp = self._kin_acc_prev
-        # plain floats: numpy's temporaries on 11 entries cost ~40 us per call
-        d_base = d_ext = 0.0
-        kin = self._kin.tolist()
-        for x, b, a, ap, sc in zip(kin, self._kin_base.tolist(), ka.tolist(), kp.tolist(),
-                                   self._kin_scale(kin)):
-            d = abs(x - b) / sc
-            d_base = d if d > d_base else d_base
-            d = abs(x - (a + w * (a - ap))) / sc
-            d_ext = d if d > d_ext else d_ext
-        return d_base < d_ext
+        scale = self._scale_buf
+        if scale is None or scale.size != self._kin.size:
+            scale = self._scale_buf = np.ones(self._kin.size)
+        self._fill_kin_scale(scale)
+        return CM.nearer_to_base(self._kin, self._kin_base, ka, kp, w, scale)
 
-    def _kin_scale(self, k):
-        """Scales of the kinematics entries (their units) for ``_chain_is_nearer``, as a
-        list of floats; ``k``: the kinematics as a list of floats."""
-        return [1.0] * len(k)
+    def _fill_kin_scale(self, scale):
+        """Scales of the kinematics entries (their units) for ``_chain_is_nearer`` into
+        ``scale``; here all 1."""
+        scale[:] = 1.0
 
     def _base_loads(self, t, dt, k0, base):
         """Loads at k0 for forward differences (None for central): the last residual
@@ -590,14 +589,8 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     def _loads(self, t, dt):
         return self._film_loads(t, dt)
 
-    def _kin_scale(self, k):
-        """Gap offsets by the clearance, tilts by clearance / half length, rates by the
-        larger of the Couette surface speed (times c) and the squeeze rate, spins by
-        their sum."""
-        c, hl = self.clearance, self.half_length
-        w = max(abs(k[8]) + abs(k[9]), 1.0)
-        v = max(c * w, math.hypot(k[4], k[5]), hl * math.hypot(k[6], k[7]))
-        return [c, c, c / hl, c / hl, v, v, v / hl, v / hl, w, w, 2.0 * math.pi]
+    def _fill_kin_scale(self, scale):
+        CM.journal_kin_scale(self._kin, self.clearance, self.half_length, scale)
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
@@ -694,13 +687,8 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         """Net axial force and tilting moments on the runner (N, N m)."""
         return self._timed_solve(t, dt)[0:3]
 
-    def _kin_scale(self, k):
-        """Axial offset by the total clearance s, tilts by s / r_out, rates by the larger
-        of s Omega and the squeeze rate, the speed by itself."""
-        s, r = self._scale
-        w = max(abs(k[6]), 1.0)
-        v = max(s * w, abs(k[3]), r * math.hypot(k[4], k[5]))
-        return [s, s / r, s / r, v, v / r, v / r, w]
+    def _fill_kin_scale(self, scale):
+        CM.thrust_kin_scale(self._kin, self._scale[0], self._scale[1], scale)
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)

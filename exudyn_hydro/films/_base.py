@@ -167,7 +167,7 @@ class FilmHistory:
             # so that every solve until the next commit starts from the same operator
             self._restore_operator(self._frozen)
         o = self.out
-        status = o[self._OUT_STATUS]
+        status = o.item(self._OUT_STATUS)
         if status < 0:
             bad = [n for n, v in zip(self.KIN_NAMES, kin) if not np.isfinite(v)]
             raise ValueError(f"kinematics {bad} must be finite")
@@ -200,7 +200,8 @@ class FilmHistory:
         if not self._solved:
             raise RuntimeError("hold_start() before any solve")
         self._p_hold[:] = self._p
-        self._F_hold[:] = self._F
+        if self.model not in _FULL_FILM_MODELS:     # a full film's F stays 1
+            self._F_hold[:] = self._F
         self._held = True
         # the trial fields equal the held ones until a solve (or a caller, through
         # held_pressure) changes either: a held solve right after need not copy them back
@@ -229,11 +230,12 @@ class FilmHistory:
         if self._held:
             if not self._hold_fresh:
                 self._p[:] = self._p_hold
-                self._F[:] = self._F_hold
+                if self.model not in _FULL_FILM_MODELS:
+                    self._F[:] = self._F_hold
             self._ext[3] = 1.0
         order = self.extrapolate
         order = self._default_order if order is True else int(order)
-        if order == 3 and self._third < CUBIC_GATE * self._prm[11]:
+        if order == 3 and self._third < CUBIC_GATE * self._prm.item(11):
             order = 2
         # the weights depend on the history only through commits (which clear the key),
         # and 1/dt on dt, so the solves of one time step set them once

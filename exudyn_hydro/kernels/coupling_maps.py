@@ -124,3 +124,72 @@ def thrust_kinematics(q, q_t, dofs, omega, kin):
         kin[r] = q[dofs[r]]
         kin[3 + r] = q_t[dofs[r]]
     kin[6] = omega
+
+
+@jit
+def nearer_to_base(kin, base, acc, acc_prev, w, scale):
+    """True if kin lies nearer base than the accepted kinematics extrapolated linearly,
+    acc + w (acc - acc_prev), in the largest entry difference divided by ``scale``
+    (each entry's unit)."""
+    d_base = 0.0
+    d_ext = 0.0
+    for k in range(kin.shape[0]):
+        x = kin[k]
+        sc = scale[k]
+        d = abs(x - base[k]) / sc
+        d_base = d if d > d_base else d_base
+        a = acc[k]
+        d = abs(x - (a + w * (a - acc_prev[k]))) / sc
+        d_ext = d if d > d_ext else d_ext
+    return d_base < d_ext
+
+
+@jit
+def journal_kin_scale(kin, clearance, half_length, scale):
+    """Units of a journal film's kinematics (nearer_to_base): gap offsets by the clearance,
+    tilts by clearance / half length, rates by the larger of the Couette surface speed
+    (times the clearance) and the squeeze rate, spins by their sum, the bore angle by
+    2 pi (m, rad, m/s, rad/s)."""
+    c = clearance
+    hl = half_length
+    w = abs(kin[8]) + abs(kin[9])
+    w = w if w > 1.0 else 1.0
+    v = c * w
+    t = math.hypot(kin[4], kin[5])
+    v = t if t > v else v
+    t = hl * math.hypot(kin[6], kin[7])
+    v = t if t > v else v
+    scale[0] = c
+    scale[1] = c
+    scale[2] = c / hl
+    scale[3] = c / hl
+    scale[4] = v
+    scale[5] = v
+    scale[6] = v / hl
+    scale[7] = v / hl
+    scale[8] = w
+    scale[9] = w
+    scale[10] = 2.0 * math.pi
+
+
+@jit
+def thrust_kin_scale(kin, total_clearance, radius, scale):
+    """Units of a thrust runner's kinematics (nearer_to_base): the axial offset by the
+    total clearance s, tilts by s / r, rates by the larger of s omega and the squeeze
+    rate, the speed by itself (m, rad, m/s, rad/s)."""
+    s = total_clearance
+    r = radius
+    w = abs(kin[6])
+    w = w if w > 1.0 else 1.0
+    v = s * w
+    t = abs(kin[3])
+    v = t if t > v else v
+    t = r * math.hypot(kin[4], kin[5])
+    v = t if t > v else v
+    scale[0] = s
+    scale[1] = s / r
+    scale[2] = s / r
+    scale[3] = v
+    scale[4] = v / r
+    scale[5] = v / r
+    scale[6] = w
