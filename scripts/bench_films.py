@@ -16,6 +16,7 @@ benchmark, not a test:
 
     python scripts/bench_films.py [--repeat 200] [--orbit-step 1e-3 0.1] [--json out.json]
         [--models half-sommerfeld two-phase] [--grids 64x16] [--no-compile]
+        [--on-demand-flows]
 """
 import argparse
 import json
@@ -42,15 +43,18 @@ def case(model, n_circ, n_axial):
                           supply=(groove,))
 
 
-def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3):
+def time_model(model, n_circ, n_axial, repeat, tol, step=1e-3, on_demand=False):
     """Median/quartile wall time (s) of warm-started solves along a whirl orbit, mean
     iterations, median commit time (s) and median time (s) of a second solve in the same
     step at a state 1e-9 m away, started from the first one's field (FilmHistory.hold_start,
     as the bearing elements start Newton's later evaluations and difference columns of a
     time step; the full-film solvers also reuse what the first solve of the step built).
-    ``step``: orbit angle per time step (rad)."""
+    ``step``: orbit angle per time step (rad). ``on_demand``: the film forms its mass
+    balance only when asked (FilmHistory.flows_on_demand, as the bearing elements' films
+    do); else in every solve, a standalone film's default."""
     f = case(model, n_circ, n_axial)
     f.tolerance = tol
+    f.flows_on_demand = on_demand
     omega, whirl, e = 2000.0, 1000.0, 0.5 * 15e-6
     dt = step / whirl  # orbit advances by `step` rad per time step
     kin = f.kinematics(omega_journal=omega)
@@ -106,6 +110,9 @@ def main():
     ap.add_argument("--repeat", type=int, default=200)
     ap.add_argument("--orbit-step", type=float, nargs="+", default=(1e-3, 0.1),
                     help="orbit angle per time step (rad)")
+    ap.add_argument("--on-demand-flows", action="store_true",
+                    help="the films form their mass balance only when asked, as the "
+                         "bearing elements' films do (default: in every solve)")
     ap.add_argument("--json", default=None)
     ap.add_argument("--models", nargs="+",
                     default=("none", "half-sommerfeld", "reynolds", "two-phase", "jfo"))
@@ -123,6 +130,8 @@ def main():
     from exudyn_hydro.elements._coupling import ONLINE_FILM_TOLERANCE
     ref_before = host_reference.reference_us()
     print(host_reference.line())
+    print("mass balance " + ("on demand (as the bearing elements' films)"
+                             if args.on_demand_flows else "in every solve"))
     rows = []
     print(f"{'model':>16} {'grid':>7} {'step':>6} {'tol':>6} {'median us':>10} "
           f"{'IQR us':>15} {'iterations':>10} {'commit us':>10} {'again us':>9}")
@@ -131,7 +140,8 @@ def main():
             for step in args.orbit_step:
                 for tol in (ONLINE_FILM_TOLERANCE, 1e-9):
                     med, q1, q3, it, cm, ag = time_model(model, n_circ, n_axial,
-                                                         args.repeat, tol, step)
+                                                         args.repeat, tol, step,
+                                                         args.on_demand_flows)
                     rows.append(dict(model=model, grid=f"{n_circ}x{n_axial}", tol=tol,
                                      orbit_step=step, median_us=med * 1e6, q1_us=q1 * 1e6,
                                      q3_us=q3 * 1e6, iterations=it, commit_us=cm * 1e6,
@@ -146,7 +156,7 @@ def main():
         print(f"first call in a fresh process (import + numba compile + solve): {ct:.1f} s")
     if args.json:
         with open(args.json, "w") as fh:
-            json.dump(dict(rows=rows, compile_s=ct,
+            json.dump(dict(rows=rows, compile_s=ct, on_demand_flows=args.on_demand_flows,
                            host_reference_us=dict(before=ref_before, after=ref_after)),
                       fh, indent=1)
 

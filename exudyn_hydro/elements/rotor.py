@@ -35,6 +35,7 @@ from .._checks import check_integer
 from ..rotor.speed import check_speed_profile
 from ._threads import HookRunner
 from ._coupling import held_differences
+from ..kernels import coupling_maps as CM
 from .predictor import predicted_accelerations
 
 __all__ = ["CreateRotor", "CreateLinearBearing", "RotorModel", "AddStepFunction",
@@ -130,7 +131,8 @@ class RotorModel:
 
         ``force(t, q, q_t) -> (dofs, f)``: ``q``, ``q_t`` are ndarrays over all rotor dofs
         (do not modify them), ``dofs`` an int array of object-local dof indices
-        (``5 * station + k``), ``f`` the generalised forces added there (N, N m).
+        (``5 * station + k``), ``f`` the generalised forces added there (N, N m; the
+        entries of a dof listed twice add up).
 
         ``jacobian(t, q, q_t) -> (dofs, dfdq, dfdq_t)``: the derivatives of those forces
         with respect to the coordinates and velocities of the same ``dofs``
@@ -184,8 +186,13 @@ class RotorModel:
                 f[ix + 1] += me * (w2 * s - dom * c)
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
-            for dofs, fh in self.hooks.run(self._force_hooks, self._safe, t, q, q_t):
-                f[dofs] += fh
+            hooks = self.hooks
+            if hooks.threads == 1:
+                for hook in self._force_hooks:
+                    _add_hook_forces(f, *hook(t, q, q_t))
+            else:
+                for dofs, fh in hooks.run(self._force_hooks, self._safe, t, q, q_t):
+                    _add_hook_forces(f, dofs, fh)
         return f
 
     def _needs_force_function(self):
@@ -362,6 +369,20 @@ class RotorModel:
                                                    configuration=configuration)
                             for n in list(self.nodes) + self.body_nodes])
         return q, v
+
+
+_F64 = np.dtype(np.float64)
+_I64 = np.dtype(np.int64)
+
+
+def _add_hook_forces(f, dofs, fh):
+    """f[dofs] += fh for a hook's (dofs, forces), repeated dofs adding up: by one numba
+    call for float and int64 arrays (the bearing elements' are), else by np.add.at."""
+    if (type(fh) is np.ndarray and type(dofs) is np.ndarray and fh.dtype == _F64
+            and dofs.dtype == _I64 and fh.ndim == 1 and fh.shape == dofs.shape):
+        CM.add_at(f, dofs, fh)
+    else:
+        np.add.at(f, dofs, fh)
 
 
 def _jacobian_hook(force, jacobian):

@@ -193,3 +193,11 @@ def thrust_kin_scale(kin, total_clearance, radius, scale):
     scale[4] = v / r
     scale[5] = v / r
     scale[6] = w
+
+
+@jit
+def add_at(f, dofs, values):
+    """f[dofs[k]] += values[k] (distinct dofs): a hook's generalised forces into the
+    rotor's force vector (N, N m) in one call instead of numpy's fancy-index update."""
+    for k in range(dofs.shape[0]):
+        f[dofs[k]] += values[k]
