@@ -10,7 +10,8 @@ from .._checks import check_open_unit
 from ..kernels import multigrid as MG
 from ..kernels import direct as DIRECT
 from ..kernels import separable as SEP
-from ..kernels.film_solve import build_full_film_operator, third_difference
+from ..kernels.film_solve import (build_full_film_operator, third_difference,
+                                  balance_on_demand)
 from ..kernels.extrapolation import extrapolation_weights as _lagrange, shift_history
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
@@ -73,11 +74,13 @@ class FilmHistory:
     A subclass sets the arrays ``_p, _F, _p_acc, _F_acc, _fixed, _pfix, _T, _prm``, the raw
     output vector ``out``, ``p_ambient, model, lubricant, cavitation, on_fail``, implements
     ``set_temperature`` and ``_grid_label``, and names its kinematics in ``KIN_NAMES`` and
-    its output indices in ``_OUT_STATUS, _OUT_ITER, _OUT_UPDATE, _OUT_RESIDUAL``.
+    its output indices in ``_OUT_STATUS, _OUT_ITER, _OUT_UPDATE, _OUT_RESIDUAL`` and the
+    first of its four balance entries (edge flows, storage rate, balance error) in
+    ``_OUT_FLOW_FIRST``.
     """
 
     KIN_NAMES = ()
-    _OUT_STATUS = _OUT_ITER = _OUT_UPDATE = _OUT_RESIDUAL = 0
+    _OUT_STATUS = _OUT_ITER = _OUT_UPDATE = _OUT_RESIDUAL = _OUT_FLOW_FIRST = 0
     _KIND = "film"
 
     def _allocate_workspace(self, n1, n2, n_supply, out_size):
@@ -357,8 +360,18 @@ class FilmHistory:
             self._balance_kernel()
 
     def _balance_kernel(self):
-        """Call the film kernel's on-demand balance (subclasses)."""
-        raise NotImplementedError
+        """Form the balance the last solve left for later (kernels/film_solve.py), into
+        ``out`` at the subclass's _OUT_FLOW_FIRST and _OUT_RESIDUAL."""
+        mg = self._mg
+        balance_on_demand(self._prm, self._p, self._F, self._g1, self._c1, self._g2,
+                          self._c2, self._pb_lo, self._pb_hi, self._a, self._h, self._hdot,
+                          self._F_acc, self._fixed, self._w1, self._stats, self._supply_out,
+                          self.out, mg[11], mg[12], mg[15], self._ext, self._OUT_FLOW_FIRST,
+                          self._OUT_RESIDUAL, self._balance_scale())
+
+    def _balance_scale(self):
+        """Factor of the flows in ``out`` (1; a thrust film of one segment: the ring)."""
+        return 1.0
 
     def commit(self):
         """Accept the last solve as the new history state (call at accepted time steps)."""

@@ -16,7 +16,7 @@ import numpy as np
 from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import journal_film as K
-from ..kernels.journal_film import journal_step, journal_flows
+from ..kernels.journal_film import journal_step
 from ..kernels.journal_gap import face_fluidity, journal_coefficients
 from .supply import FeedHole, AxialGroove, CircumferentialGroove
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
@@ -157,6 +157,7 @@ class JournalFilm(FilmHistory):
     KIN_NAMES = _KIN_NAMES
     _OUT_STATUS, _OUT_ITER = K.OUT_STATUS, K.OUT_ITER
     _OUT_UPDATE, _OUT_RESIDUAL = K.OUT_UPDATE, K.OUT_RESIDUAL
+    _OUT_FLOW_FIRST = K.OUT_FLOW_LO
     _KIND = "journal film"
 
     def _grid_label(self):
@@ -337,13 +338,6 @@ class JournalFilm(FilmHistory):
                      self._open[0], self._open[1], *self._mg)
         self._check_status(kin)
         return self.out
-
-    def _balance_kernel(self):
-        mg = self._mg
-        journal_flows(self._prm, self._p, self._F, self._g1, self._c1, self._g2, self._c2,
-                      self._pb_lo, self._pb_hi, self._a, self._h, self._hdot, self._F_acc,
-                      self._fixed, self._w1, self._stats, self._supply_out, self.out, mg[11],
-                      mg[12], mg[15], self._ext)
 
     # ------------------------------------------------------------------ results
     def result(self):

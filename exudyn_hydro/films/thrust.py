@@ -30,7 +30,7 @@ import numpy as np
 from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
-from ..kernels.thrust_film import thrust_step, thrust_flows
+from ..kernels.thrust_film import thrust_step
 from ..kernels.thrust_gap import COEF_ROWS, thrust_coefficients
 from ..kernels.double_acting import split_runner, net_loads
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
@@ -352,6 +352,7 @@ class ThrustFilm(FilmHistory):
     KIN_NAMES = KIN_NAMES
     _OUT_STATUS, _OUT_ITER = K.OUT_STATUS, K.OUT_ITER
     _OUT_UPDATE, _OUT_RESIDUAL = K.OUT_UPDATE, K.OUT_RESIDUAL
+    _OUT_FLOW_FIRST = K.OUT_FLOW_IN
     _KIND = "thrust film"
 
     def _grid_label(self):
@@ -610,12 +611,8 @@ class ThrustFilm(FilmHistory):
         self._check_status(kin)
         return self.out
 
-    def _balance_kernel(self):
-        mg = self._mg
-        thrust_flows(self._prm, self._p, self._F, self._g1, self._c1, self._g2, self._c2,
-                     self._pb_lo, self._pb_hi, self._a, self._h, self._hdot, self._F_acc,
-                     self._fixed, self._w1, self._stats, self._supply_out, self.out, mg[11],
-                     mg[12], mg[15], self._ext)
+    def _balance_scale(self):
+        return self._prm.item(21)
 
     # ------------------------------------------------------------------ results
     def result(self):

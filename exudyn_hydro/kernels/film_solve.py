@@ -486,3 +486,31 @@ def film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, 
     mass_flows(p, F, g1, c1, g2, c2, pb_lo, pb_hi, prm[14], prm[15], a_st, h, hdot, F_acc,
                prm[13], fixed, p_skip, supply_out, flows, balances, full_film, scales)
     stats[2] = flows[4]
+
+
+@jit
+def balance_outputs(flows, scale, supply_out, out, first):
+    """out[first:first + 4] <- the edge flows, storage rate and balance error flows[0:4]
+    (kg/s) times ``scale`` (a thrust film solved on one segment: the whole ring), and the
+    supply features' flows supply_out times it."""
+    for k in range(supply_out.shape[0]):
+        supply_out[k] *= scale
+    for k in range(4):
+        out[first + k] = flows[k] * scale
+
+
+@jit
+def balance_on_demand(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
+                      w1, stats, supply_out, out, R, bsrc, sw, ext, first, i_residual,
+                      scale):
+    """The mass balance that the film's last solve left for later (ext[7] != 0,
+    film_balance) into ``out`` (balance_outputs at ``first``; the normalised residual at
+    ``i_residual``) and ``supply_out``; nothing if there is none pending."""
+    if ext[7] == 0.0:
+        return
+    flows = w1[0, :5]
+    film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
+                 supply_out, flows, R, bsrc, sw, stats, ext[7] == 2.0)
+    balance_outputs(flows, scale, supply_out, out, first)
+    out[i_residual] = stats[2]
+    ext[7] = 0.0

@@ -12,7 +12,7 @@ from .._jit import jit
 from .journal_gap import journal_coefficients
 from .journal_loads import journal_loads
 from .reynolds import MODEL_HALF_SOMMERFELD
-from .film_solve import solve_film, film_balance
+from .film_solve import solve_film, balance_outputs
 
 # output vector layout
 OUT_FX = 0
@@ -59,34 +59,10 @@ def journal_step(kin, geo, prm, eta, fl1, fl2, T, p, F, dF, p_acc, F_acc, fixed,
     model = int(prm[7])
     journal_loads(p, F, h, eta, kin, geo, prm[1], prm[2], model == MODEL_HALF_SOMMERFELD, out)
     if ext[7] == 0.0:
-        _flows_out(flows, out)
+        balance_outputs(flows, 1.0, supply_out, out, OUT_FLOW_LO)
     out[OUT_HMIN] = hmin
     out[OUT_CONTACT] = 1.0 if hmin < geo[7] else 0.0
     out[OUT_ITER] = stats[0]
     out[OUT_UPDATE] = stats[1]
     out[OUT_RESIDUAL] = stats[2]
     out[OUT_STATUS] = stats[3]
-
-
-@jit
-def _flows_out(flows, out):
-    out[OUT_FLOW_LO] = flows[0]
-    out[OUT_FLOW_HI] = flows[1]
-    out[OUT_STORAGE] = flows[2]
-    out[OUT_BALANCE] = flows[3]
-
-
-@jit
-def journal_flows(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                  w1, stats, supply_out, out, R, bsrc, sw, ext):
-    """The mass balance that the last journal_step left for later (ext[7] != 0,
-    film_solve.film_balance): flows and balance error into ``out``, feature flows into
-    ``supply_out`` (kg/s), the normalised residual into out[OUT_RESIDUAL]."""
-    if ext[7] == 0.0:
-        return
-    flows = w1[0, :5]
-    film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                 supply_out, flows, R, bsrc, sw, stats, ext[7] == 2.0)
-    _flows_out(flows, out)
-    out[OUT_RESIDUAL] = stats[2]
-    ext[7] = 0.0

@@ -16,7 +16,7 @@ from .._jit import jit
 from .thrust_gap import thrust_coefficients
 from .thrust_loads import thrust_loads
 from .reynolds import MODEL_HALF_SOMMERFELD
-from .film_solve import solve_film, film_balance
+from .film_solve import solve_film, balance_outputs
 
 PRM_SIZE = 22
 
@@ -73,36 +73,10 @@ def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc
     thrust_loads(p, F, h, eta, kin, rc, wp, wt, cs, dphi, dpc, prm[1], prm[2],
                  model == MODEL_HALF_SOMMERFELD, scale, out)
     if ext[7] == 0.0:
-        _flows_out(flows, scale, supply_out, out)
+        balance_outputs(flows, scale, supply_out, out, OUT_FLOW_IN)
     out[OUT_HMIN] = hmin
     out[OUT_CONTACT] = 1.0 if hmin < prm[17] else 0.0
     out[OUT_ITER] = stats[0]
     out[OUT_UPDATE] = stats[1]
     out[OUT_RESIDUAL] = stats[2]
     out[OUT_STATUS] = stats[3]
-
-
-@jit
-def _flows_out(flows, scale, supply_out, out):
-    for k in range(supply_out.shape[0]):
-        supply_out[k] *= scale
-    out[OUT_FLOW_IN] = flows[0] * scale
-    out[OUT_FLOW_OUT] = flows[1] * scale
-    out[OUT_STORAGE] = flows[2] * scale
-    out[OUT_BALANCE] = flows[3] * scale
-
-
-@jit
-def thrust_flows(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                 w1, stats, supply_out, out, R, bsrc, sw, ext):
-    """The mass balance that the last thrust_step left for later (ext[7] != 0,
-    film_solve.film_balance): flows and balance error into ``out``, feature flows into
-    ``supply_out`` (kg/s, whole ring), the normalised residual into out[OUT_RESIDUAL]."""
-    if ext[7] == 0.0:
-        return
-    flows = w1[0, :5]
-    film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                 supply_out, flows, R, bsrc, sw, stats, ext[7] == 2.0)
-    _flows_out(flows, prm[21], supply_out, out)
-    out[OUT_RESIDUAL] = stats[2]
-    ext[7] = 0.0
