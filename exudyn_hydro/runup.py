@@ -169,12 +169,13 @@ class RunUpSettings:
         Absolute Newton tolerance (N) of the run-up steps; None: ``ABSOLUTE_TOLERANCE_WEIGHT``
         (1e-4) times the total weight of the rotor object (rotor and bearing bodies; at
         9.81 m/s^2 if the model has no gravity). Chosen against the time-step error
-        (scripts/bench_bearings.py --reference; README, Benchmarks, session 14): on the
-        semi-floating-ring bench (half-Sommerfeld films, 400 steps after a release) 1e-4
-        moves the trajectory by 2.4e-9 m from a tight-Newton reference (1e-5: 3.1e-10 m)
-        where halving the time step moves it by 3.0e-7 m over the last 200 steps, and
-        cuts the force calls per step from 3.51 to 2.52; the Jeffcott bench moves by
-        1.9e-9 m against 2.6e-7 m; the fine V3 run-up's onset (0.3 s) is the same to
+        (``scripts/bench_bearings.py --reference --time-step-error``; README,
+        Benchmarks, session 14): on the semi-floating-ring bench (half-Sommerfeld films,
+        400 steps after a release) 1e-4 moves the trajectory by 2.4e-9 m from a
+        tight-Newton reference (1e-5: 3.1e-10 m), where halving the time step moves it
+        by 9.2e-7 m (1.6e-7 m over the settled second half), and cuts the force calls
+        per step from 3.51 to 2.52; the Jeffcott bench moves by 1.9e-9 m (1e-5: 2.5e-10)
+        against 7.3e-6 m (7.8e-8 m); the fine V3 run-up's onset (0.3 s) is the same to
         the last digit.
     maxModifiedNewtonIterations : int
         Modified-Newton iterations before Exudyn renews the Jacobian (and, beyond them,

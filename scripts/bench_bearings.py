@@ -18,7 +18,7 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
     python scripts/bench_bearings.py [--steps 200] [--warmup 200] [--grid 64 16]
                                      [--case all] [--fd central] [--json out.json]
                                      [--max-mod 3] [--rtol 1e-6] [--atol 1e-6]
-                                     [--reference] [--no-predictor]
+                                     [--reference [--time-step-error]] [--no-predictor]
                                      [--cavitation two-phase|half-sommerfeld]
 
 Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
@@ -209,6 +209,11 @@ def main():
                          "accepted history and Newton to 1e-9 N, and print the largest "
                          "difference of the coordinates over all steps (the accuracy of "
                          "the speed settings)")
+    ap.add_argument("--time-step-error", action="store_true",
+                    help="also run the reference at half the time step and print the "
+                         "largest coordinate difference at the common times (the "
+                         "time-step error that --reference's difference is to be small "
+                         "against)")
     ap.add_argument("--no-predictor", action="store_true",
                     help="Newton from Exudyn's zero-acceleration prediction "
                          "(SolveRotor(accelerationPredictor=False))")
@@ -248,6 +253,21 @@ def main():
             print(f"{name:9s} largest coordinate difference to the reference over "
                   f"{len(q_ref)} steps: {d.max():.3e} (m or rad; largest coordinate "
                   f"{r['reference_max_coordinate']:.3e})")
+            if a.time_step_error:
+                q_half = []
+                run_case(b, tuple(a.grid), 2 * a.steps, 0.5 * h, 2 * a.warmup,
+                         dict(newton, absoluteTolerance=1e-9, newtonTolerance=1e-12), 1e-10,
+                         a.threads, held=False, record=q_half)
+                # both runs record the initial state first, then every step: the half
+                # step's record 2k is at the time of the reference's record k
+                qh = np.array(q_half)[0::2]
+                n = min(len(q_ref), len(qh))
+                e = np.abs(np.array(q_ref)[:n] - qh[:n])
+                r["time_step_error"] = float(e.max())
+                r["time_step_error_last_half"] = float(e[len(e) // 2:].max())
+                print(f"{name:9s} time-step error (reference at h against h / 2): "
+                      f"{e.max():.3e} over all steps, {e[len(e) // 2:].max():.3e} over "
+                      f"the second half")
         print(f"{name:9s} h={h:.0e}s: median {r['median_us_per_step']:9.0f} us/step, "
               f"{r['film_evaluations_per_step']:.2f} film evals/step "
               f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films, "
