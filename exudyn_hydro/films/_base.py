@@ -236,8 +236,7 @@ class FilmHistory:
                 if self.model not in _FULL_FILM_MODELS:
                     self._F[:] = self._F_hold
             self._ext[3] = 1.0
-        order = self.extrapolate
-        order = self._default_order if order is True else int(order)
+        order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm.item(11):
             order = 2
         # the weights depend on the history only through commits (which clear the key),

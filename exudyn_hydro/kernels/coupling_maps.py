@@ -197,7 +197,8 @@ def thrust_kin_scale(kin, total_clearance, radius, scale):
 
 @jit
 def add_at(f, dofs, values):
-    """f[dofs[k]] += values[k] (distinct dofs): a hook's generalised forces into the
-    rotor's force vector (N, N m) in one call instead of numpy's fancy-index update."""
+    """f[dofs[k]] += values[k], a dof listed twice adding both (as np.add.at): a hook's
+    generalised forces into the rotor's force vector (N, N m) in one call instead of
+    numpy's indexed update."""
     for k in range(dofs.shape[0]):
         f[dofs[k]] += values[k]

@@ -7,6 +7,8 @@ The trial field of a time step (film_solve._warm_start) is
 the polynomial through the accepted fields at t_n, t_n - h1, t_n - h1 - h2 and
 t_n - h1 - h2 - h3 (s) evaluated at t_n + dt. A kernel rather than Python because every
 film computes it once per time step (Python: ~12 us, a tenth of a warm full-film solve).
+``shift_history`` moves the accepted fields one place back at a commit, so that they are
+the p_n, p_n-1, ... the next warm start extrapolates from.
 """
 from .._jit import jit
 
