@@ -491,8 +491,9 @@ def test_full_film_multigrid_divergence_restarts_with_plain_correction():
 # ------------------------------------------------------------------ speed paths
 @pytest.mark.parametrize("radial, angular", [("nodes", "uniform"), ("cells", "aligned")])
 def test_fast_coefficients_identical(radial, angular):
-    """The radius-inner coefficient assembly gives the reference kernel's coefficients to
-    the last bit (same operations in the same order), with tilt, squeeze and feeds."""
+    """The radius-inner coefficient assembly with the precomputed viscosity factors
+    (thrust_gap.face_factors) gives the cell-by-cell reference kernel's coefficients to
+    round-off, with tilt, squeeze, feeds and a viscosity field."""
     from exudyn_hydro.kernels import thrust_gap as TG
     import thrust_reference
     g = ThrustPadGeometry(8, 6e-3, 12e-3, deg(9), 100e-6, deg(27), 20e-6, deg(9),
@@ -505,12 +506,19 @@ def test_fast_coefficients_identical(radial, angular):
     res = []
     for fast in (False, True):
         arrs = [np.zeros_like(a) for a in (f._g1, f._c1, f._g2, f._c2, f._a, f._h, f._hdot)]
-        args = (kin, f._prm[0], f._prm[17], True, f.dphi, f.r, f.r_faces, f._redge, f._qa,
-                f._nqa, f._qb, f._nqb, f._qc, f._nqc, f._fmode, f._gmul2, f._eta, *arrs)
         if fast:
-            hmin = TG.thrust_coefficients(*args, np.zeros((TG.COEF_ROWS, f.n_r + 1)))
+            face = np.zeros((TG.FACE_ROWS, f.n_phi, f.n_r + 1))
+            TG.face_factors(f._prm[0], f._eta, f.r, f.r_faces, f._redge, f._gmul2, face)
+            hmin = TG.thrust_coefficients(kin, f._prm[0], f._prm[17], True, f.dphi, f.r,
+                                          f.r_faces, f._qa, f._nqa, f._qb, f._nqb, f._qc,
+                                          f._nqc, f._fmode, face, *arrs,
+                                          np.zeros((TG.COEF_ROWS, f.n_r + 1)))
         else:
-            hmin = thrust_reference.thrust_coefficients(*args)
+            hmin = thrust_reference.thrust_coefficients(
+                kin, f._prm[0], f._prm[17], True, f.dphi, f.r, f.r_faces, f._redge, f._qa,
+                f._nqa, f._qb, f._nqb, f._qc, f._nqc, f._fmode, f._gmul2, f._eta, *arrs)
         res.append([hmin] + arrs)
     for a, b in zip(*res):
-        assert np.array_equal(a, b)
+        # the factors are multiplied in another order: a few ulp
+        assert np.allclose(a, b, rtol=1e-14, atol=0.0)
+        assert np.any(a != 0.0)

@@ -31,7 +31,7 @@ from .. import constants as C
 from ..lubricant import Lubricant, DEFAULT_OIL
 from ..kernels import thrust_film as K
 from ..kernels.thrust_film import thrust_step
-from ..kernels.thrust_gap import COEF_ROWS, thrust_coefficients
+from ..kernels.thrust_gap import COEF_ROWS, FACE_ROWS, face_factors, thrust_coefficients
 from ..kernels.double_acting import split_runner, net_loads
 from ._base import FilmHistory, FilmConvergenceError  # noqa: F401  (re-exported)
 from .._checks import check_number as _finite
@@ -533,6 +533,7 @@ class ThrustFilm(FilmHistory):
 
         self._allocate_workspace(n1, n2, self.n_feeds, K.OUT_SIZE)
         self._cscr = np.zeros((COEF_ROWS, n2 + 1))   # scratch of the coefficient assembly
+        self._face = np.zeros((FACE_ROWS, n1, n2 + 1))   # set with the temperature
         self.set_temperature(T0)
         self.reset()
 
@@ -545,6 +546,8 @@ class ThrustFilm(FilmHistory):
         self._T[:] = T
         self._eta[:] = self.lubricant.viscosity(self._T)
         self._prm[0] = self.lubricant.density(float(self._T.mean()))
+        face_factors(self._prm.item(0), self._eta, self.r, self.r_faces, self._redge,
+                     self._gmul2, self._face)
         self._plan_separable()
 
     def _reference_conductances(self):
@@ -555,9 +558,9 @@ class ThrustFilm(FilmHistory):
         f1, f2 = np.zeros_like(self._g1), np.zeros_like(self._g2)
         g1, g2 = f1.copy(), f2.copy()
         thrust_coefficients(self.kinematics(), p[0], p[17], p[16] != 0.0, self.dphi, self.r,
-                            self.r_faces, self._redge, self._qa, self._nqa, self._qb,
-                            self._nqb, self._qc, self._nqc, self._fmode, self._gmul2,
-                            self._eta, g1, np.zeros_like(f1), g2, np.zeros_like(f2),
+                            self.r_faces, self._qa, self._nqa, self._qb, self._nqb, self._qc,
+                            self._nqc, self._fmode, self._face, g1, np.zeros_like(f1), g2,
+                            np.zeros_like(f2),
                             f1.copy(), f1.copy(), f1.copy(), np.zeros_like(self._cscr))
         if p[18] == 0.0:
             g2[:, 0] = 0.0
@@ -600,9 +603,9 @@ class ThrustFilm(FilmHistory):
         if self.periodic_segment:
             self._check_kin(kin)
         self._prepare_step(dt)
-        thrust_step(kin, self._prm, self.dphi, self._dpc, self.r, self.r_faces, self._redge,
-                    self._wp, self._wt, self._qa, self._nqa, self._qb, self._nqb, self._qc,
-                    self._nqc, self._fmode, self._gmul2, self._cs, self._eta, self._T, self._p,
+        thrust_step(kin, self._prm, self.dphi, self._dpc, self.r, self.r_faces, self._wp,
+                    self._wt, self._qa, self._nqa, self._qb, self._nqb, self._qc,
+                    self._nqc, self._fmode, self._face, self._cs, self._eta, self._T, self._p,
                     self._F, self._dF,
                     self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                     self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,

@@ -42,16 +42,16 @@ OUT_SIZE = 17
 
 
 @jit
-def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc, nqc, fmode,
-                gmul2, cs, eta, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi, g1, c1,
+def thrust_step(kin, prm, dphi, dpc, rc, rf, wp, wt, qa, nqa, qb, nqb, qc, nqc, fmode, face,
+                cs, eta, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi, g1, c1,
                 g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, out, m1, m2, off,
                 first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc, sb, sc, sw, sv, sch, dw, p_prev, ext,
                 cscr):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
     dphi, dpc (n1,): cell angles and angles between the centres of each cell's two
-    neighbours (rad); rc, rf (m): cell-centre and face radii; redge (2,) the radii where
-    the edge pressures act; wp, wt (n2,) the radial load weights (m^2) of thrust_loads;
+    neighbours (rad); rc, rf (m): cell-centre and face radii; wp, wt (n2,) the radial
+    load weights (m^2) of thrust_loads; face: thrust_gap.face_factors of the viscosity eta;
     cscr (thrust_gap.COEF_ROWS, n2 + 1) scratch of the coefficient assembly.
     Flows, force and torques are multiplied by prm[21] (whole ring from one segment).
     """
@@ -59,9 +59,9 @@ def thrust_step(kin, prm, dphi, dpc, rc, rf, redge, wp, wt, qa, nqa, qb, nqb, qc
         if not math.isfinite(kin[k]):
             out[OUT_STATUS] = -1.0
             return
-    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf,
-                                    redge, qa, nqa, qb, nqb, qc, nqc, fmode, gmul2, eta, g1,
-                                    c1, g2, c2, a_st, h, hdot, cscr)
+    hmin = thrust_coefficients(kin, prm[0], prm[17], prm[16] != 0.0, dphi, rc, rf, qa, nqa,
+                               qb, nqb, qc, nqc, fmode, face, g1, c1, g2, c2, a_st, h, hdot,
+                               cscr)
     flows = w1[0, :5]
     solve_film(prm, prm[18] != 0.0, prm[19] != 0.0, T, p, F, dF, p_acc, F_acc, fixed, pfix,
                pb_lo, pb_hi, g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out,

@@ -62,38 +62,80 @@ KIN_SIZE = 8
 COEF_ROWS = 16
 
 
+#: Rows of the (FACE_ROWS, n1, n2 + 1) array of face_factors.
+FACE_ROWS = 3
+
+
+@jit
+def face_factors(rho, eta, rc, rf, redge, gmul2, face):
+    """The parts of the face coefficients that change only with the viscosity and density:
+    face[0, i, jf] = gmul2 rho r_f / (12 dr_f eta_f) of the j-faces (eta_f the mean of the
+    face's two cells, the edge cell at an edge), face[1, i, jf] = 1 / eta_f, and
+    face[2, i, j] = rho ln(r_{j+1/2} / r_{j-1/2}) / (6 (eta_i + eta_{i-1})) of the i-faces
+    (j < n2). Units: kg/(m^3 Pa s) ... as the coefficients divided by their gap integrals.
+    Computed when the temperature is set (films.thrust), so that an evaluation divides by
+    nothing but its gaps (thrust bench: 56 -> 44 us per assembly)."""
+    n1, n2 = eta.shape
+    for i in range(n1):
+        im = i - 1 if i > 0 else n1 - 1
+        for jf in range(n2 + 1):
+            if jf == 0:
+                drf = rc[0] - redge[0]
+                ef = eta[i, 0]
+            elif jf == n2:
+                drf = redge[1] - rc[n2 - 1]
+                ef = eta[i, n2 - 1]
+            else:
+                drf = rc[jf] - rc[jf - 1]
+                ef = 0.5 * (eta[i, jf - 1] + eta[i, jf])
+            face[0, i, jf] = gmul2[i, jf] * rho * rf[jf] / (12.0 * drf * ef)
+            face[1, i, jf] = 1.0 / ef
+        for j in range(n2):
+            face[2, i, j] = rho * math.log(rf[j + 1] / rf[j]) / (6.0 * (eta[i, j] + eta[im, j]))
+        face[2, i, n2] = 0.0
+
+
 @jit
 def _inverse_gap_sums(quad, n, i, rc, z, tx, ty, h_floor, s2, s3):
-    """s2[j] += sum_q w_q / h_q^2, s3[j] += sum_q w_q / h_q^3 over the n quadrature nodes
-    quad[i, q] = (weight, h_p, cos, sin) of the half interval, at every cell radius rc[j]
-    (the radius innermost: the loop vectorises)."""
+    """s2[j] = sum_q w_q / h_q^2, s3[j] = sum_q w_q / h_q^3 over the n >= 1 quadrature
+    nodes quad[i, q] = (weight, h_p, cos, sin) of the half interval, at every cell radius
+    rc[j] (the radius innermost: the loop vectorises)."""
     n2 = rc.shape[0]
     for q in range(n):
         w = quad[i, q, 0]
         hz = quad[i, q, 1] + z
         t = tx * quad[i, q, 3] - ty * quad[i, q, 2]
-        for j in range(n2):
-            hn = hz + rc[j] * t
-            hn = hn if hn > h_floor else h_floor
-            u = 1.0 / hn
-            v = u * u * w
-            s2[j] += v
-            s3[j] += v * u
+        if q == 0:
+            for j in range(n2):
+                hn = hz + rc[j] * t
+                hn = hn if hn > h_floor else h_floor
+                u = 1.0 / hn
+                v = u * u * w
+                s2[j] = v
+                s3[j] = v * u
+        else:
+            for j in range(n2):
+                hn = hz + rc[j] * t
+                hn = hn if hn > h_floor else h_floor
+                u = 1.0 / hn
+                v = u * u * w
+                s2[j] += v
+                s3[j] += v * u
 
 
 @jit
-def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, redge, qa, nqa, qb,
-                             nqb, qc, nqc, fmode, gmul2, eta, g1, c1, g2, c2, a_st, h, hdot,
-                             scr):
+def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, qa, nqa, qb, nqb,
+                        qc, nqc, fmode, face, g1, c1, g2, c2, a_st, h, hdot, scr):
     """Fill the face coefficients of reynolds.py for a thrust film (radius loop innermost).
 
     Every quadrature node has the same angle at every radius, so its gap is
     (h_p + z) + r (tilt_x sin - tilt_y cos): the two angle-only terms are formed once per
     node and the loops over the radius (contiguous in every (n1, n2) array) run innermost,
-    where they vectorise (the reciprocals of the inverse-gap moments dominate). The sums
-    over the nodes keep the order of the cell-by-cell assembly (tests/thrust_reference.py),
-    so the coefficients equal it to the last bit. scr (COEF_ROWS, n2 + 1) is scratch:
-    per-radius constants and the node sums.
+    where they vectorise (the reciprocals of the inverse-gap moments dominate). face: the
+    viscosity and density factors of ``face_factors``. The sums over the nodes keep the
+    order of the cell-by-cell assembly (tests/thrust_reference.py), whose coefficients it
+    gives to round-off. scr (COEF_ROWS, n2 + 1) is scratch: per-radius constants and the
+    node sums.
     """
     n1, n2 = h.shape
     om = kin[6] - kin[7]
@@ -106,9 +148,7 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, redge, qa,
     vz = kin[3]
     wx = kin[4]
     wy = kin[5]
-    kg2 = scr[0]
     kc2 = scr[1]
-    kg1 = scr[2]
     kc1 = scr[3]
     ka = scr[4]
     acc = scr[5]
@@ -121,81 +161,63 @@ def thrust_coefficients(kin, rho, h_floor, centrifugal, dphi, rc, rf, redge, qa,
     b3 = scr[12]
     for jf in range(n2 + 1):
         r = rf[jf]
-        if jf == 0:
-            drf = rc[0] - redge[0]
-        elif jf == n2:
-            drf = redge[1] - rc[n2 - 1]
-        else:
-            drf = rc[jf] - rc[jf - 1]
-        kg2[jf] = rho * r / (12.0 * drf)
         kc2[jf] = rho * rho * cf * r * r
         hm[jf] = 1e300
     for j in range(n2):
         r = rc[j]
         dr = rf[j + 1] - rf[j]
-        kg1[j] = rho * math.log(rf[j + 1] / rf[j]) / 6.0
         kc1[j] = rho * 0.5 * om * r * dr
         ka[j] = rho * r * dr
     for i in range(n1):
-        im = i - 1 if i > 0 else n1 - 1
-        # radial faces: int_cell h^3 dphi at every face radius
-        for jf in range(n2 + 1):
-            acc[jf] = 0.0
-        for q in range(nqc[i]):
-            w = qc[i, q, 0]
-            hz = qc[i, q, 1] + z
-            t = tx * qc[i, q, 3] - ty * qc[i, q, 2]
-            for jf in range(n2 + 1):
-                hn = hz + rf[jf] * t
-                hm[jf] = hn if hn < hm[jf] else hm[jf]
-                hn = hn if hn > h_floor else h_floor
-                acc[jf] += w * hn * hn * hn
-        # the face's viscosity: mean of its two cells (the edge faces: the edge cell)
-        # (acc <- acc / eta_face first: loops of few arrays vectorise)
-        acc[0] = acc[0] / (0.5 * (eta[i, 0] + eta[i, 0]))
-        for jf in range(1, n2):
-            acc[jf] = acc[jf] / (0.5 * (eta[i, jf - 1] + eta[i, jf]))
-        acc[n2] = acc[n2] / (0.5 * (eta[i, n2 - 1] + eta[i, n2 - 1]))
-        for jf in range(n2 + 1):
-            g2[i, jf] = gmul2[i, jf] * kg2[jf] * acc[jf]
-            c2[i, jf] = kc2[jf] * acc[jf]
-        # cell averages of h and dh/dt
-        for j in range(n2):
-            sh[j] = 0.0
-            shd[j] = 0.0
+        # radial faces: int_cell h^3 dphi at every face radius; cell sums of h, dh/dt
         for q in range(nqc[i]):
             w = qc[i, q, 0]
             hz = qc[i, q, 1] + z
             t = tx * qc[i, q, 3] - ty * qc[i, q, 2]
             tw = wx * qc[i, q, 3] - wy * qc[i, q, 2]
+            first = q == 0
+            for jf in range(n2 + 1):
+                hn = hz + rf[jf] * t
+                hm[jf] = hn if hn < hm[jf] else hm[jf]
+                hn = hn if hn > h_floor else h_floor
+                acc[jf] = (0.0 if first else acc[jf]) + w * hn * hn * hn
             for j in range(n2):
                 hn = hz + rc[j] * t
                 hn = hn if hn > h_floor else h_floor
-                sh[j] += w * hn
-                shd[j] += w * (vz + rc[j] * tw)
+                sh[j] = (0.0 if first else sh[j]) + w * hn
+                shd[j] = (0.0 if first else shd[j]) + w * (vz + rc[j] * tw)
+        g2i = g2[i]
+        c2i = c2[i]
+        k2i = face[0, i]
+        ei = face[1, i]
+        for jf in range(n2 + 1):
+            g2i[jf] = k2i[jf] * acc[jf]
+            c2i[jf] = kc2[jf] * (ei[jf] * acc[jf])
+        # cell averages of h and dh/dt
         d = dphi[i]
+        hi = h[i]
+        hdi = hdot[i]
+        ai = a_st[i]
         for j in range(n2):
-            h[i, j] = sh[j] / d
-            hdot[i, j] = shd[j] / d
-            a_st[i, j] = ka[j] * d
+            hi[j] = sh[j] / d
+            hdi[j] = shd[j] / d
+            ai[j] = ka[j] * d
         # i-face: inverse-gap moments over the half intervals before and after face i
-        for j in range(n2):
-            a2[j] = 0.0
-            a3[j] = 0.0
-            b2[j] = 0.0
-            b3[j] = 0.0
         _inverse_gap_sums(qa, nqa[i], i, rc, z, tx, ty, h_floor, a2, a3)
         _inverse_gap_sums(qb, nqb[i], i, rc, z, tx, ty, h_floor, b2, b3)
         # (split in two loops of few arrays each, so that both vectorise)
+        fm = fmode[i]
         for j in range(n2):
-            mode = fmode[i, j]
+            mode = fm[j]
             a2[j] = (a2[j] if mode != 1 else 0.0) + (b2[j] if mode != 2 else 0.0)
             a3[j] = (a3[j] if mode != 1 else 0.0) + (b3[j] if mode != 2 else 0.0)
+        g1i = g1[i]
+        c1i = c1[i]
+        k1i = face[2, i]
         for j in range(n2):
-            es = eta[i, j] + eta[im, j]
-            inv = 1.0 / (es * a3[j])
-            g1[i, j] = kg1[j] * inv
-            c1[i, j] = kc1[j] * a2[j] * es * inv
+            inv = 1.0 / a3[j]
+            g1i[j] = k1i[j] * inv
+            c1i[j] = kc1[j] * a2[j] * inv
     hmin = 1e300
     for jf in range(n2 + 1):
         hmin = hm[jf] if hm[jf] < hmin else hmin
