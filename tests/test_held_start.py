@@ -106,6 +106,34 @@ def test_held_start_thrust_film():
     assert t.out[t._OUT_ITER] <= 0.5 * it_free
 
 
+@pytest.mark.parametrize("model", ["half-sommerfeld", "two-phase"])
+def test_single_use_hold_starts_like_a_held_copy(model):
+    """hold_start(reuse=False) (Newton's chained base solves) copies nothing aside: its
+    one solve equals, bit for bit, the same solve after a hold_start() that does; a second
+    solve from it is refused, and reuse_hold() makes it an ordinary hold again."""
+    f, kin = settled(model)
+    g, _ = settled(model)
+    k2 = kin.copy()
+    k2[1] += 1e-3 * C
+    for x in (f, g):
+        x.solve_kin(kin, DT)
+    f.hold_start(reuse=False)
+    g.hold_start()
+    assert np.array_equal(f.solve_kin(k2, DT), g.solve_kin(k2, DT))
+    assert np.array_equal(f.pressure, g.pressure)
+    with pytest.raises(RuntimeError, match="one solve only"):
+        f.solve_kin(kin, DT)
+    # taken over by the difference columns: every solve starts from the held fields
+    for x in (f, g):
+        x.release_start()
+        x.solve_kin(kin, DT)
+    f.hold_start(reuse=False)
+    f.reuse_hold()
+    g.hold_start()
+    for k in (k2, kin, k2):
+        assert np.array_equal(f.solve_kin(k, DT), g.solve_kin(k, DT))
+
+
 def test_hold_before_a_solve_is_an_error():
     with pytest.raises(RuntimeError, match="before any solve"):
         film("half-sommerfeld").hold_start()

@@ -304,6 +304,8 @@ class Coupling:
         for f in films:     # the columns start from the last (base) solve's fields
             if not f.held:  # (chained: already held at the step's latest base solve)
                 f.hold_start()
+            else:
+                f.reuse_hold()
         pred = self._column_predictors(films) if PREDICT_COLUMNS else ()
         try:
             for col, (j, hj) in enumerate(zip(index, steps)):
@@ -370,7 +372,9 @@ class Coupling:
         start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them)."""
         if self.chain and CHAIN_BASE_SOLVES and self._reg.get(_HELD_KEY, False):
             for f in self._film_list():
-                f.hold_start()
+                # for the next solve only: Newton's next residual evaluation, which holds
+                # its own result in turn, or the Jacobian's columns (reuse_hold)
+                f.hold_start(reuse=False)
 
     def _base_solve(self, t):
         """Newton's residual evaluation at self._kin: the raw output of the solve, with the

@@ -121,6 +121,8 @@ class FilmHistory:
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
         self._hold_fresh = False  # and (_p, _F) still equal them (hold_start)
+        self._hold_saved = True   # (_p_hold, _F_hold) hold the held fields (hold_start)
+        self._hold_reuse = True   # more than one solve may start from them
         self._dt_trial = float("inf")
         self._dt_accepted = float("inf")
         self._dt_before = float("inf")     # the accepted step before that one
@@ -182,9 +184,9 @@ class FilmHistory:
                 f"{o[self._OUT_RESIDUAL]:.3e}",
                 o[self._OUT_UPDATE], o[self._OUT_RESIDUAL], int(o[self._OUT_ITER]))
 
-    def hold_start(self):
+    def hold_start(self, reuse=True):
         """Start the following solves from the last solve's fields, not from the accepted
-        history, until ``release_start()``.
+        history, until ``release_start()`` (``reuse`` False: only the next solve).
 
         For the finite-difference columns of a Newton Jacobian: their states lie a
         perturbation away from the last solve's, so they converge in about half the
@@ -202,13 +204,29 @@ class FilmHistory:
         """
         if not self._solved:
             raise RuntimeError("hold_start() before any solve")
-        self._p_hold[:] = self._p
-        if self.model not in _FULL_FILM_MODELS:     # a full film's F stays 1
-            self._F_hold[:] = self._F
         self._held = True
-        # the trial fields equal the held ones until a solve (or a caller, through
-        # held_pressure) changes either: a held solve right after need not copy them back
+        # the held fields are the trial fields as they are; they are copied aside only
+        # when a solve or a caller is about to change them while another solve may still
+        # start from them (_save_hold). reuse=False: only the next solve starts from them
+        # (Newton's chained base solves, each of which holds its own result): no copy.
         self._hold_fresh = True
+        self._hold_saved = False
+        self._hold_reuse = bool(reuse)
+
+    def _save_hold(self):
+        """Copy the held fields aside (hold_start) if they are not yet and the trial
+        fields still are them (no solve since: else the single solve of a
+        hold_start(reuse=False) has used them up)."""
+        if not self._hold_saved and self._hold_fresh:
+            self._p_hold[:] = self._p
+            if self.model not in _FULL_FILM_MODELS:     # a full film's F stays 1
+                self._F_hold[:] = self._F
+            self._hold_saved = True
+
+    def reuse_hold(self):
+        """Let more than one of the following solves start from the held fields (a
+        hold_start(reuse=False) that a Jacobian's difference columns take over)."""
+        self._hold_reuse = True
 
     @property
     def held(self):
@@ -220,6 +238,9 @@ class FilmHistory:
         """The pressure field (Pa) that held solves start from (``hold_start``), in place:
         a caller may write a predicted start into it (the difference columns of
         ``elements._coupling``)."""
+        self._save_hold()
+        if not self._hold_saved:
+            raise RuntimeError("a hold_start(reuse=False) serves one solve only")
         self._hold_fresh = False
         return self._p_hold
 
@@ -232,9 +253,13 @@ class FilmHistory:
         """Set 1/dt and the warm-start extrapolation factor of the next solve."""
         if self._held:
             if not self._hold_fresh:
+                if not self._hold_saved:
+                    raise RuntimeError("a hold_start(reuse=False) serves one solve only")
                 self._p[:] = self._p_hold
                 if self.model not in _FULL_FILM_MODELS:
                     self._F[:] = self._F_hold
+            elif self._hold_reuse:
+                self._save_hold()     # this solve changes the fields that later ones need
             self._ext[3] = 1.0
         order = self._extrapolation_order()
         if order == 3 and self._third < CUBIC_GATE * self._prm.item(11):
@@ -521,11 +546,15 @@ class FilmHistory:
     @property
     def pressure(self):
         """Absolute pressure field of the last solve (Pa), in place."""
-        self._hold_fresh = False        # a caller may write into it
+        if self._held:
+            self._save_hold()           # a caller may write into it
+        self._hold_fresh = False
         return self._p
 
     @property
     def fraction(self):
         """Lubricant fraction field of the last solve (-), in place."""
+        if self._held:
+            self._save_hold()
         self._hold_fresh = False
         return self._F
