@@ -2,7 +2,9 @@
 
 Each film owns its workspace and the kernels release the interpreter, so splitting the
 films of a call over threads must not change a single number: a semi-floating-ring rotor
-(four journal films on two bearings) is run both ways and compared exactly. Also: a
+(four journal films on two bearings) is run both ways and compared exactly. On one
+thread the rotor calls the elements' ``add_into`` (forces added in place), on two their
+``force`` (dofs, f): the comparison covers that the two paths agree. Also: a
 user hook that is not thread-safe still runs on the calling thread in registration order,
 an exception in a worker reaches the caller, and a bad thread count is a ValueError.
 """
@@ -85,3 +87,14 @@ def test_worker_exception_reaches_the_caller_and_order_is_kept():
 def test_bad_thread_count_is_a_value_error(bad):
     with pytest.raises(ValueError, match="threads must be an integer in"):
         HookRunner(bad)
+
+
+def test_add_into_must_be_callable():
+    import exudyn as exu
+    from exudyn_hydro.elements import CreateRotor
+    from exudyn_hydro.rotor import ConstantSpeed, Rotor, ShaftSection
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    it = CreateRotor(mbs, Rotor.uniform(0.3, 3, ShaftSection(0.02)), ConstantSpeed(100.0))
+    with pytest.raises(ValueError, match="addInto must be None or callable"):
+        it["model"].add_force(lambda t, q, v: (np.array([0]), np.array([0.0])), addInto=3)

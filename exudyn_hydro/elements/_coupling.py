@@ -209,6 +209,7 @@ class Coupling:
         # _column_predictors
         self._sens = {}
         self._scale_buf = None      # the kinematics' units (_chain_is_nearer)
+        self._f_rotor = None        # the rotor's force vector during add_into
         self.error = None
 
     # -- subclass interface -------------------------------------------------------
@@ -537,11 +538,19 @@ class JournalFilmLoads:
 
     def _film_loads(self, t, dt):
         """Film plus contact loads at self._kin into self._frel (Fx, Fy, Mx, My, Tj, Tb),
-        and their generalised forces B frel into self._f."""
+        and their generalised forces B frel into self._f (inside ``add_into`` also added
+        into the rotor's force vector)."""
         out = self._timed_solve(t, dt)
-        CM.journal_generalized_loads(out, self.B, self._kin, self.clearance,
-                                     self.half_length, self.contact_stiffness,
-                                     self.contact_delta, CONTACT_ONSET, self._frel, self._f)
+        fr = self._f_rotor
+        if fr is None:
+            CM.journal_generalized_loads(out, self.B, self._kin, self.clearance,
+                                         self.half_length, self.contact_stiffness,
+                                         self.contact_delta, CONTACT_ONSET, self._frel,
+                                         self._f)
+        else:
+            CM.journal_loads_into(out, self.B, self._kin, self.clearance, self.half_length,
+                                  self.contact_stiffness, self.contact_delta, CONTACT_ONSET,
+                                  self._frel, self._f, self.dofs, fr)
         return self._frel
 
 
@@ -598,8 +607,27 @@ class JournalCoupling(JournalFilmLoads, Coupling):
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
-        self._f_base[:] = self._base_solve(t)     # _film_loads also formed self._f
+        self._base_solve(t)         # _film_loads formed self._frel and self._f
+        self._keep_base_loads()
         return self.dofs, self._f
+
+    def add_into(self, t, q, q_t, omega, f):
+        """``force`` with its generalised forces added into the rotor's force vector f
+        (N, N m) by the same numba call that forms them: the rotor's path for its own
+        bearings (RotorModel.add_force, ``addInto``); omega: the rotor speed at t (rad/s)."""
+        CM.journal_kinematics(q, q_t, self.dofs, self.A, omega if self._rotor_spin else 0.0,
+                              self._spin_code, self._sb, self._kin)
+        self._f_rotor = f
+        try:
+            self._base_solve(t)
+        finally:
+            self._f_rotor = None
+        self._keep_base_loads()
+
+    def _keep_base_loads(self):
+        # the base evaluation's loads (_base_loads) keep their buffer; the next solve
+        # writes into the other one
+        self._f_base, self._frel = self._frel, self._f_base
 
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in the relative variables.
@@ -698,6 +726,12 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         self._set_kin(t, q, q_t)
         self._f[:] = self._base_solve(t)
         return self.dofs, self._f
+
+    def add_into(self, t, q, q_t, omega, f):
+        """``force`` with the loads added into the rotor's force vector f (N, N m); see
+        JournalCoupling.add_into."""
+        CM.thrust_kinematics(q, q_t, self.dofs, omega, self._kin)
+        CM.add_at(f, self.dofs, self._base_solve(t))
 
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in (uz, tilts) and their rates:

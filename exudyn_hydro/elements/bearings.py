@@ -109,7 +109,7 @@ def _station_matrix(axial_offset):
 def _register(mbs, model, element, couplings, film_tolerance):
     prepare_online_films([f for c in couplings for f in c.films()], film_tolerance)
     for c in couplings:
-        model.add_force(c.force, c.jacobian, threadSafe=True)
+        model.add_force(c.force, c.jacobian, threadSafe=True, addInto=c.add_into)
         AddStepFunction(mbs, postStep=c.post_step)
     registry(mbs).setdefault("bearings", []).append(element)
 

@@ -79,6 +79,8 @@ class RotorModel:
         self._unbalances = [(DOFS_PER_NODE * b.node, float(b.magnitude), float(b.angle))
                             for b in rotor.unbalances if b.magnitude > 0.0]
         self._forces = []            # list of (force, jacobian)
+        self._adders = []            # their addInto (or None)
+        self._force_pairs = []       # (force, addInto)
         self._safe = []              # per force: may run on a worker thread
         #: Evaluates the registered forces and Jacobians; the thread-safe ones (the
         #: bearing elements' films) on ``hooks.threads`` threads (default 1, see
@@ -126,7 +128,7 @@ class RotorModel:
         self._push_matrices()
 
     # ---- hooks -------------------------------------------------------------------------
-    def add_force(self, force, jacobian=None, threadSafe=False):
+    def add_force(self, force, jacobian=None, threadSafe=False, addInto=None):
         """Register a force on the rotor; returns its index.
 
         ``force(t, q, q_t) -> (dofs, f)``: ``q``, ``q_t`` are ndarrays over all rotor dofs
@@ -143,15 +145,25 @@ class RotorModel:
         ``threadSafe``: the hook touches only its own state (and releases the interpreter
         in its heavy part, as numba ``nogil`` kernels do), so it may run concurrently with
         other thread-safe hooks (``hooks``); the bearing elements register their films so.
+
+        ``addInto(t, q, q_t, omega, f)``: optionally, the same forces added into the
+        rotor's force vector ``f`` in place (omega: the rotor speed at t, rad/s), which
+        the force function then calls instead of ``force`` while the hooks run on one
+        thread: the bearing elements' path, without the (dofs, f) round trip.
         """
         if not callable(force):
             raise ValueError(f"force must be callable f(t, q, q_t) -> (dofs, f), got {force!r}")
         if not (jacobian is None or jacobian == "numerical" or callable(jacobian)):
             raise ValueError("jacobian must be None, 'numerical' or a callable "
                              f"(t, q, q_t) -> (dofs, dfdq, dfdq_t), got {jacobian!r}")
+        if not (addInto is None or callable(addInto)):
+            raise ValueError(f"addInto must be None or callable (t, q, q_t, omega, f), got "
+                             f"{addInto!r}")
         self._forces.append((force, jacobian))
         self._safe.append(bool(threadSafe))
+        self._adders.append(addInto)
         self._force_hooks = [f for f, _ in self._forces]
+        self._force_pairs = list(zip(self._force_hooks, self._adders))
         self._jacobian_hooks = [_jacobian_hook(f, j) for f, j in self._forces]
         self._install_user_functions()
         return len(self._forces) - 1
@@ -188,8 +200,11 @@ class RotorModel:
             q = np.asarray(q); q_t = np.asarray(q_t)
             hooks = self.hooks
             if hooks.threads == 1:
-                for hook in self._force_hooks:
-                    _add_hook_forces(f, *hook(t, q, q_t))
+                for hook, adder in self._force_pairs:
+                    if adder is None:
+                        _add_hook_forces(f, *hook(t, q, q_t))
+                    else:
+                        adder(t, q, q_t, om, f)
             else:
                 for dofs, fh in hooks.run(self._force_hooks, self._safe, t, q, q_t):
                     _add_hook_forces(f, dofs, fh)

@@ -116,6 +116,16 @@ def journal_generalized_loads(out, B, kin, clearance, half_length, k, delta, ons
 
 
 @jit
+def journal_loads_into(out, B, kin, clearance, half_length, k, delta, onset, frel, f,
+                       dofs, f_rotor):
+    """journal_generalized_loads, and f added into the rotor's force vector at the
+    coupling's dofs (f_rotor[dofs[c]] += f[c], N, N m): a base evaluation's loads in one
+    call (elements._coupling, ``add_into``)."""
+    journal_generalized_loads(out, B, kin, clearance, half_length, k, delta, onset, frel, f)
+    add_at(f_rotor, dofs, f)
+
+
+@jit
 def thrust_kinematics(q, q_t, dofs, omega, kin):
     """Runner kinematics kin (7: uz, tilt_x, tilt_y, their rates, omega) of a thrust
     coupling from the coordinates q, q_t at its three local dofs (uz, phi_x, phi_y; m,
