@@ -10,7 +10,7 @@ from .._checks import check_open_unit
 from ..kernels import multigrid as MG
 from ..kernels import direct as DIRECT
 from ..kernels import separable as SEP
-from ..kernels.film_solve import (build_full_film_operator, third_difference,
+from ..kernels.film_solve import (build_full_film_operator,
                                   balance_on_demand)
 from ..kernels.extrapolation import extrapolation_weights as _lagrange, shift_history
 
@@ -20,7 +20,7 @@ FREEZE_MAX_AGE = 50
 
 
 #: A cubic warm start (extrapolate order 3) is used only while the accepted fields' third
-#: difference (film_solve.third_difference) exceeds this many tolerances; below it the
+#: difference (extrapolation.shift_history) exceeds this many tolerances; below it the
 #: difference is solve noise, which the cubic amplifies: at orbit steps of 1e-3 / 3e-3 /
 #: 1e-2 / 3e-2 / 0.1 rad (64x16, tol 1e-7) it is 1.5e-7 / 1.4e-7 / 6e-7 / 2.5e-5 / 3.7e-4,
 #: and the cubic takes half-Sommerfeld solves from 1.3 / - / 3.0 / 4.6 / 7.8 iterations
@@ -402,14 +402,17 @@ class FilmHistory:
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
         self._settle_flows()
-        shift_history(self._p, self._F, self._p_acc, self._F_acc, self._p_prev)
+        # the cubic gate's third difference, once the history holds four fields
+        third = self._n_commits >= 3 and self._extrapolation_order() >= 3
+        d3 = shift_history(self._p, self._F, self._p_acc, self._F_acc, self._p_prev,
+                           self._fixed, third)
+        if third:
+            self._third = d3
         self._dt_before2 = self._dt_before
         self._dt_before = self._dt_accepted
         self._dt_accepted = self._dt_trial
         self._n_commits += 1
         self._ext_key = None
-        if self._n_commits >= 4 and self._extrapolation_order() >= 3:
-            self._third = third_difference(self._p_acc, self._p_prev, self._fixed)
         self.release_start()
         self._update_frozen_operator()
         DIRECT.keep_factors(self._dw, self._prm[13])

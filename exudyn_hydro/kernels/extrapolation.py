@@ -8,7 +8,8 @@ the polynomial through the accepted fields at t_n, t_n - h1, t_n - h1 - h2 and
 t_n - h1 - h2 - h3 (s) evaluated at t_n + dt. A kernel rather than Python because every
 film computes it once per time step (Python: ~12 us, a tenth of a warm full-film solve).
 ``shift_history`` moves the accepted fields one place back at a commit, so that they are
-the p_n, p_n-1, ... the next warm start extrapolates from.
+the p_n, p_n-1, ... the next warm start extrapolates from, and measures their third
+difference in the same pass.
 """
 from .._jit import jit
 
@@ -59,18 +60,40 @@ def extrapolation_weights(order, n_commits, dt, h1, h2, h3):
 
 
 @jit
-def shift_history(p, F, p_acc, F_acc, p_prev):
+def shift_history(p, F, p_acc, F_acc, p_prev, fixed, third):
     """Commit the trial fields: the accepted pressures move one place back in the history
     (p_prev[2] <- p_prev[1] <- p_prev[0] <- p_acc), then p_acc <- p and F_acc <- F
-    (Pa, -). One call instead of five numpy copies at every film's commit."""
+    (Pa, -). One call instead of five numpy copies at every film's commit.
+
+    ``third``: also return, from the same pass, max |p_n - 3 p_n-1 + 3 p_n-2 - p_n-3|
+    over the free cells (fixed < 0) relative to the span of p_n (-), the new history's
+    third difference: the error a quadratic warm start leaves, which a cubic one
+    removes (at equal steps); near the solve tolerance it is noise, which the cubic
+    amplifies (FilmHistory's cubic gate). Else 0."""
     n1, n2 = p.shape
     h0 = p_prev[0]
     h1 = p_prev[1]
     h2 = p_prev[2]
+    big = 0.0
+    lo = p[0, 0]
+    hi = lo
     for i in range(n1):
         for j in range(n2):
-            h2[i, j] = h1[i, j]
-            h1[i, j] = h0[i, j]
-            h0[i, j] = p_acc[i, j]
-            p_acc[i, j] = p[i, j]
+            pd = h1[i, j]
+            pc = h0[i, j]
+            pb = p_acc[i, j]
+            pa = p[i, j]
+            h2[i, j] = pd
+            h1[i, j] = pc
+            h0[i, j] = pb
+            p_acc[i, j] = pa
             F_acc[i, j] = F[i, j]
+            if third:
+                lo = pa if pa < lo else lo
+                hi = pa if pa > hi else hi
+                if fixed[i, j] < 0:
+                    d = abs(pa - 3.0 * pb + 3.0 * pc - pd)
+                    big = d if d > big else big
+    if not third:
+        return 0.0
+    return big / (hi - lo) if hi > lo else 0.0

@@ -182,29 +182,6 @@ def _frozen_fits(g1, g2, fixed, Li, Lj):
 
 
 @jit
-def third_difference(p_acc, p_prev, fixed):
-    """max |p_n - 3 p_n-1 + 3 p_n-2 - p_n-3| over the free cells, relative to the span of
-    p_n (-): the error a quadratic warm start leaves, which a cubic one removes (at equal
-    steps); near the solve tolerance it is noise, which the cubic amplifies."""
-    n1, n2 = p_acc.shape
-    p1 = p_prev[0]
-    p2 = p_prev[1]
-    p3 = p_prev[2]
-    big = 0.0
-    lo = p_acc[0, 0]
-    hi = lo
-    for i in range(n1):
-        for j in range(n2):
-            pa = p_acc[i, j]
-            lo = pa if pa < lo else lo
-            hi = pa if pa > hi else hi
-            if fixed[i, j] < 0:
-                d = abs(pa - 3.0 * p1[i, j] + 3.0 * p2[i, j] - p3[i, j])
-                big = d if d > big else big
-    return big / (hi - lo) if hi > lo else 0.0
-
-
-@jit
 def _warm_start(p, F, dF, p_acc, F_acc, p_prev, fixed, pfix, ext, two_phase, p_floor, T, prm,
                 extrapolated=True):
     """Trial field from the accepted ones, extrapolated in time:
