@@ -485,3 +485,24 @@ def test_slow_step_renews_an_old_jacobian():
         signals.append(fake.solverSignalJacobianUpdate)
     # ages 0, 1, 2, 3 (slow: renew), 4, 5 (fast step), 6 (slow, no Jacobian came: renew)
     assert signals == [False, False, False, True, True, False, True]
+
+
+def test_hook_jacobian_into_the_rotor_jacobian():
+    """A hook's local Jacobian enters J[dofs, dofs] -= a dfq + b dfv, by the numba path
+    for float / int64 arrays and by numpy for anything else, a repeated dof adding up
+    (as its forces do)."""
+    from exudyn_hydro.elements.rotor import _add_hook_jacobian
+    rng = np.random.default_rng(3)
+    dofs = np.array([4, 1, 4, 7], dtype=np.int64)
+    dfq, dfv = rng.normal(size=(4, 4)), rng.normal(size=(4, 4))
+    a, b = 0.7, 0.2
+    ref = np.zeros((9, 9))
+    for r in range(4):
+        for c in range(4):
+            ref[dofs[r], dofs[c]] -= a * dfq[r, c] + b * dfv[r, c]
+    for args in ((dofs, dfq, dfv), (dofs.tolist(), dfq.tolist(), dfv.tolist())):
+        J = np.zeros((9, 9))
+        _add_hook_jacobian(J, *args, a, b)
+        assert np.allclose(J, ref, rtol=1e-15, atol=1e-15)
+    assert ref[4, 4] != 0.0 and ref[4, 4] == pytest.approx(
+        -sum(a * dfq[r, c] + b * dfv[r, c] for r in (0, 2) for c in (0, 2)))

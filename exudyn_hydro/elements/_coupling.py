@@ -33,6 +33,7 @@ from .._checks import check_open_unit
 from .. import constants as C
 from ..films._base import FilmConvergenceError
 from ..kernels import coupling_maps as CM
+from ..kernels.extrapolation import predicted_start, field_sensitivity
 
 #: Relative position step of the film Jacobian (-, of the clearance).
 POSITION_STEP = 1e-5
@@ -312,14 +313,16 @@ class Coupling:
             for col, (j, hj) in enumerate(zip(index, steps)):
                 kin[:] = k0
                 kin[j] += hj
-                fp = self._column_loads(t, dt, pred, j, hj).copy()
+                fp = self._column_loads(t, dt, pred, j, hj)
                 if D is None:
                     D = np.empty((fp.size, len(steps)))
                 if f0 is None:
+                    fp = fp.copy()      # the next solve overwrites the loads' buffer
                     kin[j] -= 2.0 * hj
-                    D[:, col] = (fp - self._column_loads(t, dt, pred, j, -hj)) / (2.0 * hj)
+                    CM.difference_column(fp, self._column_loads(t, dt, pred, j, -hj),
+                                         2.0 * hj, D, col)
                 else:
-                    D[:, col] = (fp - f0) / hj
+                    CM.difference_column(fp, f0, hj, D, col)
         finally:
             for f, base, _, _ in pred:     # back to the base solve's fields
                 f.held_pressure[:] = base
@@ -354,18 +357,11 @@ class Coupling:
         column's dp/dk_j."""
         for f, base, sens, known in pred:
             if known[j]:
-                start = f.held_pressure
-                np.multiply(sens[j], hj, out=start)
-                start += base
-                # no start at or below zero absolute pressure (the two-phase F(p) has
-                # no slope to leave it by): keep the base there, for every model alike
-                np.copyto(start, base, where=start <= 0.0)
+                predicted_start(base, sens[j], hj, f.held_pressure)
         out = self._loads(t, dt)
+        inv = 1.0 / hj
         for f, base, sens, known in pred:
-            np.subtract(f.pressure, base, out=sens[j])
-            sens[j] *= 1.0 / hj
-            # a sum is finite only if every term is (no temporary array, unlike isfinite)
-            known[j] = math.isfinite(sens[j].sum())
+            known[j] = field_sensitivity(f.pressure, base, inv, sens[j])
         return out
 
     def _held_base(self):

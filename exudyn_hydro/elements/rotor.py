@@ -243,8 +243,7 @@ class RotorModel:
             for res in self.hooks.run(self._jacobian_hooks, self._safe, t, q, q_t):
                 if res is None:
                     continue
-                dofs, dfq, dfv = res
-                J[np.ix_(dofs, dofs)] -= fODE2 * np.asarray(dfq) + fODE2_t * np.asarray(dfv)
+                _add_hook_jacobian(J, *res, fODE2, fODE2_t)
         return J
 
     def pre_step(self, mbs, t):
@@ -398,6 +397,20 @@ def _add_hook_forces(f, dofs, fh):
         CM.add_at(f, dofs, fh)
     else:
         np.add.at(f, dofs, fh)
+
+
+def _add_hook_jacobian(J, dofs, dfq, dfv, a, b):
+    """J[dofs, dofs] -= a dfq + b dfv for a hook's local Jacobian (Exudyn's factors a, b),
+    repeated dofs adding up: one numba call for the bearing elements' float and int64
+    arrays, else numpy (np.subtract.at over the index grid)."""
+    if (type(dfq) is np.ndarray and type(dfv) is np.ndarray and type(dofs) is np.ndarray
+            and dfq.dtype == _F64 and dfv.dtype == _F64 and dofs.dtype == _I64
+            and dofs.ndim == 1 and dfq.shape == (dofs.size, dofs.size) == dfv.shape):
+        CM.add_local_jacobian(J, dofs, dfq, dfv, float(a), float(b))
+    else:
+        d = np.asarray(dofs, dtype=np.int64)
+        np.subtract.at(J, np.ix_(d, d), a * np.asarray(dfq, dtype=float)
+                       + b * np.asarray(dfv, dtype=float))
 
 
 def _jacobian_hook(force, jacobian):

@@ -212,3 +212,24 @@ def add_at(f, dofs, values):
     numpy's indexed update."""
     for k in range(dofs.shape[0]):
         f[dofs[k]] += values[k]
+
+
+@jit
+def difference_column(fp, f0, h, D, col):
+    """D[:, col] <- (fp - f0) / h: a finite-difference column of a coupling's Jacobian
+    (the loads' units per unit of the kinematics entry; h its step, or 2 h with f0 the
+    loads at -h for a central difference)."""
+    for r in range(fp.shape[0]):
+        D[r, col] = (fp[r] - f0[r]) / h
+
+
+@jit
+def add_local_jacobian(J, dofs, dfq, dfv, a, b):
+    """J[dofs[r], dofs[c]] -= a dfq[r, c] + b dfv[r, c]: a hook's local Jacobian into the
+    rotor's (Exudyn's factors a = fODE2, b = fODE2_t), a dof listed twice adding up (as
+    the forces, add_at)."""
+    n = dofs.shape[0]
+    for r in range(n):
+        dr = dofs[r]
+        for c in range(n):
+            J[dr, dofs[c]] -= a * dfq[r, c] + b * dfv[r, c]

@@ -9,8 +9,11 @@ t_n - h1 - h2 - h3 (s) evaluated at t_n + dt. A kernel rather than Python becaus
 film computes it once per time step (Python: ~12 us, a tenth of a warm full-film solve).
 ``shift_history`` moves the accepted fields one place back at a commit, so that they are
 the p_n, p_n-1, ... the next warm start extrapolates from, and measures their third
-difference in the same pass.
+difference in the same pass; ``predicted_start`` and ``field_sensitivity`` extrapolate a
+Jacobian column's start from the previous Jacobian's field derivatives.
 """
+import math
+
 from .._jit import jit
 
 INF = float("inf")
@@ -97,3 +100,33 @@ def shift_history(p, F, p_acc, F_acc, p_prev, fixed, third):
     if not third:
         return 0.0
     return big / (hi - lo) if hi > lo else 0.0
+
+
+@jit
+def predicted_start(base, sens, h, start):
+    """start <- base + h sens (Pa): a Jacobian column's start from the base solve's field
+    and the field's derivative with respect to the column's kinematics entry (sens, Pa
+    per unit of the entry; h the entry's step), except where that would be at or below
+    zero absolute pressure (the two-phase F(p) has no slope to leave it by): there the
+    base itself, for every model alike (elements._coupling)."""
+    n1, n2 = base.shape
+    for i in range(n1):
+        for j in range(n2):
+            b = base[i, j]
+            s = sens[i, j] * h + b
+            start[i, j] = s if s > 0.0 else b
+
+
+@jit
+def field_sensitivity(p, base, inv_h, sens):
+    """sens <- (p - base) inv_h, the field's difference quotient of a Jacobian column
+    (Pa per unit of its kinematics entry; inv_h = 1 / step); returns True if every
+    value is finite."""
+    n1, n2 = p.shape
+    finite = True
+    for i in range(n1):
+        for j in range(n2):
+            s = (p[i, j] - base[i, j]) * inv_h
+            sens[i, j] = s
+            finite = finite and math.isfinite(s)
+    return finite
