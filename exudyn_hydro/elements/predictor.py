@@ -60,12 +60,14 @@ class AccelerationPredictor:
             sd = mbs.systemData
             h = t - sd.GetTime(_C.StartOfStep)
             if h > 0.0:
-                a = np.asarray(sd.GetODE2Coordinates_tt(configuration=_C.StartOfStep))
+                # (positional configuration and lists: pybind11 converts them several
+                # microseconds faster than a keyword argument and arrays)
+                a = np.asarray(sd.GetODE2Coordinates_tt(_C.StartOfStep))
                 q = np.asarray(sd.GetODE2Coordinates()) + (self.b * h * h) * a
                 v = np.asarray(sd.GetODE2Coordinates_t()) + (self.g * h) * a
-                sd.SetODE2Coordinates(q)
-                sd.SetODE2Coordinates_t(v)
-                sd.SetODE2Coordinates_tt(a)
+                sd.SetODE2Coordinates(q.tolist())
+                sd.SetODE2Coordinates_t(v.tolist())
+                sd.SetODE2Coordinates_tt(a.tolist())
         if self.previous:
             self.previous(mbs, t, newtonIt, discontinuousIt)
 

@@ -415,13 +415,14 @@ class FilmHistory:
         self._ext_key = None
         self.release_start()
         self._update_frozen_operator()
-        DIRECT.keep_factors(self._dw, self._prm[13])
+        if self._dw.shape[0] > 1:
+            DIRECT.keep_factors(self._dw, self._prm[13])
 
     def _update_frozen_operator(self):
         """Rebuild the frozen full-film operator from the accepted state when it is due."""
-        if self.model not in (C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD):
+        if self.model not in _FULL_FILM_MODELS:
             return
-        if self.separable:
+        if self._mg[_SEP_SLOTS.start].shape[0] > 1:      # self.separable
             # the separable solver's preconditioner serves the following steps too, while
             # it fits their conductances (kernels/film_solve.py); get_state keeps it
             self._frozen = None
