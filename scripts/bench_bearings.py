@@ -21,7 +21,9 @@ share of wall time spent inside film solves, and Newton force/Jacobian calls.
                                      [--reference [--time-step-error]] [--no-predictor]
                                      [--cavitation two-phase|half-sommerfeld]
 
-Counts (evaluations, force and Jacobian calls), the film share and the mean are taken over
+Counts (evaluations, force and Jacobian calls), the film shares (of the CPU time and of
+the wall time; on one thread the films' CPU time is read as their wall time, so the
+wall-based share is the like-for-like one there) and the mean are taken over
 the timed steps only (after the warm-up, which also covers the violent release: the first
 ~100 steps need 5-8 Newton iterations, a running simulation 2); the median wall time too.
 """
@@ -176,6 +178,10 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
             "film_evaluations_per_step_per_film": evals / n / n_films,
             "film_iterations_per_evaluation": (end["iters"] - snap["iters"]) / max(evals, 1),
             "film_share": (end["film_cpu"] - snap["film_cpu"]) / (end["cpu"] - snap["cpu"]),
+            # films' wall time over the run's: on one thread the films' "CPU" is their
+            # wall time (Coupling.solve_cpu), so this is the like-for-like share there
+            # (a host that deschedules the process inflates the CPU-based one)
+            "film_share_wall": (end["film_time"] - snap["film_time"]) / wall,
             "cpu_us_per_step": (end["cpu"] - snap["cpu"]) / n * 1e6,
             "threads": model.hooks.threads,
             "force_calls_per_step": (end["force"] - snap["force"]) / n,
@@ -272,7 +278,8 @@ def main():
               f"{r['film_evaluations_per_step']:.2f} film evals/step "
               f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films, "
               f"{r['film_iterations_per_evaluation']:.2f} iterations each), "
-              f"film share {100 * r['film_share']:.0f} % of CPU ({r['threads']} threads, "
+              f"film share {100 * r['film_share']:.0f} % of CPU, "
+              f"{100 * r['film_share_wall']:.0f} % of wall ({r['threads']} threads, "
               f"CPU {r['cpu_us_per_step']:.0f} us/step), "
               f"{r['force_calls_per_step']:.2f} force calls/step, "
               f"{r['jacobians_per_step']:.3f} Jacobians/step ({r['jacobian_calls']}), "
