@@ -72,9 +72,10 @@ def face_factors(rho, eta, rc, rf, redge, gmul2, face):
     face[0, i, jf] = gmul2 rho r_f / (12 dr_f eta_f) of the j-faces (eta_f the mean of the
     face's two cells, the edge cell at an edge), face[1, i, jf] = 1 / eta_f, and
     face[2, i, j] = rho ln(r_{j+1/2} / r_{j-1/2}) / (6 (eta_i + eta_{i-1})) of the i-faces
-    (j < n2). Units: kg/(m^3 Pa s) ... as the coefficients divided by their gap integrals.
-    Computed when the temperature is set (films.thrust), so that an evaluation divides by
-    nothing but its gaps (thrust bench: 56 -> 44 us per assembly)."""
+    (j < n2); face[0] and face[2] in kg/(s Pa m^3) (conductance per gap moment: g2 =
+    face[0] int h^3 dphi, g1 = face[2] / int h^-3 dphi), face[1] in 1/(Pa s). Computed
+    when the temperature is set (films.thrust), so that an evaluation divides by nothing
+    but its gaps (thrust bench: 56 -> 44 us per assembly)."""
     n1, n2 = eta.shape
     for i in range(n1):
         im = i - 1 if i > 0 else n1 - 1
