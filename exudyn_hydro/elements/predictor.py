@@ -54,10 +54,16 @@ class AccelerationPredictor:
     def __init__(self, factors, previous=None):
         self.b, self.g = factors
         self.previous = previous
+        self._mbs = None
+        self._sd = None
 
     def __call__(self, mbs, t, newtonIt, discontinuousIt):
         if newtonIt == 0:
-            sd = mbs.systemData
+            if mbs is not self._mbs:
+                # the system data's wrapper, looked up once per system (mbs.systemData
+                # costs ~7 us a call inside a solve)
+                self._mbs, self._sd = mbs, mbs.systemData
+            sd = self._sd
             h = t - sd.GetTime(_C.StartOfStep)
             if h > 0.0:
                 # (positional configuration and lists: pybind11 converts them several
