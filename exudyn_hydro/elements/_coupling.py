@@ -589,9 +589,13 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         self._f_base = np.zeros(6)
         self._spin_code = CM.SPIN_ROTOR if self._rotor_spin else self._sj
 
-    def _set_kin(self, t, q, q_t):
-        """Film kinematics from the rotor coordinates q, q_t (float arrays; m, rad)."""
-        omega = self.model.speed_profile.omega(t) if self._rotor_spin else 0.0
+    def _set_kin(self, t, q, q_t, omega=None):
+        """Film kinematics from the rotor coordinates q, q_t (float arrays; m, rad);
+        omega: the rotor speed at t (rad/s), None: from the speed profile."""
+        if not self._rotor_spin:
+            omega = 0.0
+        elif omega is None:
+            omega = self.model.speed_profile.omega(t)
         CM.journal_kinematics(q, q_t, self.dofs, self.A, omega, self._spin_code, self._sb,
                               self._kin)
 
@@ -611,8 +615,7 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         """``force`` with its generalised forces added into the rotor's force vector f
         (N, N m) by the same numba call that forms them: the rotor's path for its own
         bearings (RotorModel.add_force, ``addInto``); omega: the rotor speed at t (rad/s)."""
-        CM.journal_kinematics(q, q_t, self.dofs, self.A, omega if self._rotor_spin else 0.0,
-                              self._spin_code, self._sb, self._kin)
+        self._set_kin(t, q, q_t, omega)
         self._f_rotor = f
         try:
             self._base_solve(t)
@@ -706,10 +709,11 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         r = bearing.turbine.geometry.r_out
         self._scale = (bearing.total_clearance, r)
 
-    def _set_kin(self, t, q, q_t):
-        # dofs ordered uz, phi_x, phi_y
-        CM.thrust_kinematics(q, q_t, self.dofs, self.model.speed_profile.omega(t),
-                             self._kin)
+    def _set_kin(self, t, q, q_t, omega=None):
+        # dofs ordered uz, phi_x, phi_y; omega None: from the speed profile
+        if omega is None:
+            omega = self.model.speed_profile.omega(t)
+        CM.thrust_kinematics(q, q_t, self.dofs, omega, self._kin)
 
     def _loads(self, t, dt):
         """Net axial force and tilting moments on the runner (N, N m)."""
@@ -726,7 +730,7 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     def add_into(self, t, q, q_t, omega, f):
         """``force`` with the loads added into the rotor's force vector f (N, N m); see
         JournalCoupling.add_into."""
-        CM.thrust_kinematics(q, q_t, self.dofs, omega, self._kin)
+        self._set_kin(t, q, q_t, omega)
         CM.add_at(f, self.dofs, self._base_solve(t))
 
     def jacobian(self, t, q, q_t):

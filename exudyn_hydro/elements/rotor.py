@@ -79,8 +79,7 @@ class RotorModel:
         self._unbalances = [(DOFS_PER_NODE * b.node, float(b.magnitude), float(b.angle))
                             for b in rotor.unbalances if b.magnitude > 0.0]
         self._forces = []            # list of (force, jacobian)
-        self._adders = []            # their addInto (or None)
-        self._force_pairs = []       # (force, addInto)
+        self._force_pairs = []       # (force, addInto or None)
         self._safe = []              # per force: may run on a worker thread
         #: Evaluates the registered forces and Jacobians; the thread-safe ones (the
         #: bearing elements' films) on ``hooks.threads`` threads (default 1, see
@@ -161,9 +160,8 @@ class RotorModel:
                              f"{addInto!r}")
         self._forces.append((force, jacobian))
         self._safe.append(bool(threadSafe))
-        self._adders.append(addInto)
+        self._force_pairs.append((force, addInto))
         self._force_hooks = [f for f, _ in self._forces]
-        self._force_pairs = list(zip(self._force_hooks, self._adders))
         self._jacobian_hooks = [_jacobian_hook(f, j) for f, j in self._forces]
         self._install_user_functions()
         return len(self._forces) - 1

@@ -223,6 +223,12 @@ class FilmHistory:
                 self._F_hold[:] = self._F
             self._hold_saved = True
 
+    def _check_hold_kept(self):
+        """The held fields are needed from their copy: there must be one (a
+        hold_start(reuse=False) has none once its solve has run)."""
+        if not self._hold_saved:
+            raise RuntimeError("a hold_start(reuse=False) serves one solve only")
+
     def reuse_hold(self):
         """Let more than one of the following solves start from the held fields (a
         hold_start(reuse=False) that a Jacobian's difference columns take over)."""
@@ -239,8 +245,7 @@ class FilmHistory:
         a caller may write a predicted start into it (the difference columns of
         ``elements._coupling``)."""
         self._save_hold()
-        if not self._hold_saved:
-            raise RuntimeError("a hold_start(reuse=False) serves one solve only")
+        self._check_hold_kept()
         self._hold_fresh = False
         return self._p_hold
 
@@ -253,8 +258,7 @@ class FilmHistory:
         """Set 1/dt and the warm-start extrapolation factor of the next solve."""
         if self._held:
             if not self._hold_fresh:
-                if not self._hold_saved:
-                    raise RuntimeError("a hold_start(reuse=False) serves one solve only")
+                self._check_hold_kept()
                 self._p[:] = self._p_hold
                 if self.model not in _FULL_FILM_MODELS:
                     self._F[:] = self._F_hold
@@ -314,7 +318,7 @@ class FilmHistory:
         preconditioner (kernels/separable.py; SEPARABLE_DEFAULT), on films it serves: a
         full-film model whose supply features outside held rows and columns have at most
         separable.MAX_CAPACITANCE rim cells. False: the line sweeps and multigrid."""
-        return self._mg[_SEP_SLOTS][0].shape[0] > 1
+        return self._mg[_SEP_SLOTS.start].shape[0] > 1     # its plan (no tuple slice)
 
     @separable.setter
     def separable(self, on):
@@ -422,7 +426,7 @@ class FilmHistory:
         """Rebuild the frozen full-film operator from the accepted state when it is due."""
         if self.model not in _FULL_FILM_MODELS:
             return
-        if self._mg[_SEP_SLOTS.start].shape[0] > 1:      # self.separable
+        if self.separable:
             # the separable solver's preconditioner serves the following steps too, while
             # it fits their conductances (kernels/film_solve.py); get_state keeps it
             self._frozen = None
