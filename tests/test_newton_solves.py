@@ -249,3 +249,34 @@ def test_complementarity_films_keep_the_film_tolerance(model, loose):
         assert tol < update < CPL.PREDICTOR_FACTOR * tol, update
     else:
         assert update < tol, update
+
+
+def test_moved_chained_starts_take_fewer_iterations(monkeypatch):
+    """Two-phase: a chained residual evaluation that starts from the last base field
+    carried to its kinematics by the field derivatives of the last Jacobian
+    (``PREDICT_CHAIN``) takes fewer film iterations than one held at the last base field,
+    and its loads stay within the tolerance used of the accurate loads."""
+    def run(moved):
+        monkeypatch.setattr(CPL, "PREDICT_CHAIN", moved)
+        SC, mbs, c = _bearing("two-phase")
+        t0 = _settle(mbs, c)
+        t, calls = _newton_calls(t0)
+        its, errs = [], []
+        used = c.film.tolerance * CPL.RESIDUAL_FACTOR
+        with CPL.held_differences(mbs):
+            q, v = calls[0]
+            c.force(t, q, v)
+            c.jacobian(t, q, v)             # the field derivatives of its columns
+            for q, v in calls[1:]:
+                c.force(t, q, v)
+                its.append(int(c.film.out[c.film._OUT_ITER]))
+                ref = _reference_loads(c, q, v, t)
+                errs.append(np.max(np.abs(c._f_base[:2] - ref)) / np.max(np.abs(ref)))
+        return its, max(errs) / used
+    # measured: iterations 5, 5, 4 held against 5, 2, 1 moved (the first chained call
+    # lies nearer the history's extrapolation and starts from it in both); load errors
+    # within 7e-3 of the tolerance used
+    held, err_held = run(False)
+    moved, err_moved = run(True)
+    assert err_moved < 3.0 and err_held < 3.0, (err_held, err_moved)
+    assert sum(moved) < 0.8 * sum(held), (held, moved)

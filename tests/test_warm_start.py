@@ -74,3 +74,27 @@ def test_cubic_start_gated_by_the_third_difference():
     _, od = _orbit_iterations(True, 0.03)
     _, o3 = _orbit_iterations(3, 0.03)
     assert np.array_equal(od, o3)       # the full-film default is the gated cubic
+
+
+def test_moved_start_is_the_first_order_carry():
+    """extrapolation.moved_start: base + sum_k (kin_k - kin_from_k) dp/dk_k over the known
+    entries, formed here with numpy; a cell that would reach zero absolute pressure
+    keeps the base value; an unmoved state returns the base itself."""
+    from exudyn_hydro.kernels.extrapolation import moved_start
+    rng = np.random.default_rng(3)
+    base = 1e5 + 1e5 * rng.random((6, 5))
+    sens = rng.normal(size=(4, 6, 5)) * 1e10
+    known = np.array([True, False, True, True])
+    kin_from = rng.normal(size=4) * 1e-6
+    kin = kin_from + np.array([2e-7, 5e-7, -1e-7, 0.0])
+    sens[2, 3, 1] = 5e16             # this cell would go below zero: it keeps the base
+    ref = base + sum((kin[k] - kin_from[k]) * sens[k] for k in range(4) if known[k])
+    assert ref[3, 1] < 0.0
+    ref[3, 1] = base[3, 1]
+    start = np.zeros_like(base)
+    dk = np.zeros(4)
+    moved_start(base, start, sens, known, kin, kin_from, dk)
+    np.testing.assert_allclose(start, ref, rtol=1e-14)
+    assert dk[1] == 0.0 and dk[0] == pytest.approx(2e-7, rel=1e-9)
+    moved_start(base, start, sens, known, kin_from, kin_from, dk)
+    np.testing.assert_array_equal(start, base)

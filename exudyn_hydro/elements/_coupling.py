@@ -33,7 +33,7 @@ from .._checks import check_open_unit
 from .. import constants as C
 from ..films._base import FilmConvergenceError
 from ..kernels import coupling_maps as CM
-from ..kernels.extrapolation import predicted_start, field_sensitivity
+from ..kernels.extrapolation import predicted_start, field_sensitivity, moved_start
 
 #: Relative position step of the film Jacobian (-, of the clearance).
 POSITION_STEP = 1e-5
@@ -130,6 +130,17 @@ _COMPLEMENTARITY = (C.Cavitation.REYNOLDS, C.Cavitation.JFO)
 #: previous Jacobian found, instead of from the base field itself (not for the
 #: complementarity models, whose cavitated set the start fixes).
 PREDICT_COLUMNS = True
+#: Inside ``held_differences``, a chained base solve (CHAIN_BASE_SOLVES) starts from the
+#: last base solve's field plus sum_k dk_k dp/dk_k, the kinematics' change since that
+#: solve times the field derivatives of the previous Jacobian's columns (not for the
+#: complementarity models).
+PREDICT_CHAIN = True
+#: ... for the films of these models only: on scripts/bench_bearings.py's
+#: semi-floating-ring case a two-phase film's chained solves then take 2.8 instead of 4.0
+#: iterations (the thrust films 2.6 instead of 3.9), while half-Sommerfeld films, whose
+#: conjugate gradients converge from the unmoved field in 1.4 iterations (the thrust
+#: films 2.5), gained nothing (1.34, 2.59) and paid for the prediction.
+_MOVED_CHAIN_MODELS = frozenset((C.Cavitation.TWO_PHASE,))
 
 
 @contextlib.contextmanager
@@ -210,6 +221,7 @@ class Coupling:
         # _column_predictors
         self._sens = {}
         self._scale_buf = None      # the kinematics' units (_chain_is_nearer)
+        self._dk_buf = None         # kinematics change of a chained solve (scratch)
         self._f_rotor = None        # the rotor's force vector during add_into
         self.error = None
 
@@ -386,9 +398,12 @@ class Coupling:
                 f.release_start()
         if self.chain and self._reg.get(_HELD_KEY, False):
             factor = PREDICTOR_FACTOR if self._calls_in_step == 0 else RESIDUAL_FACTOR
-            if self._calls_in_step > 0 and not self._chain_is_nearer(t):
-                for f in self._film_list():
-                    f.release_start()
+            if self._calls_in_step > 0:
+                if not self._chain_is_nearer(t):
+                    for f in self._film_list():
+                        f.release_start()
+                elif PREDICT_CHAIN:
+                    self._move_chained_starts()
         self._tol_factor = factor
         try:
             out = self._loads(t, self.dt(t))
@@ -402,6 +417,22 @@ class Coupling:
         self.n_base += 1
         self._held_base()
         return out
+
+    def _move_chained_starts(self):
+        """A chained base solve (``CHAIN_BASE_SOLVES``) starts from the last base solve's
+        field carried to the new kinematics with the field derivatives of the film's last
+        Jacobian (``PREDICT_CHAIN``, films of _MOVED_CHAIN_MODELS; the others, and films
+        without derivatives yet, start from the field itself)."""
+        dk = self._dk_buf
+        if dk is None or dk.size != self._kin.size:
+            dk = self._dk_buf = np.zeros(self._kin.size)
+        for k, f in enumerate(self._film_list()):
+            buf = self._sens.get(k)
+            if buf is None or not f.held or f.model not in _MOVED_CHAIN_MODELS:
+                continue
+            # held_pressure copies the held field aside; the trial field is still it
+            moved_start(f._p, f.held_pressure, buf[1], buf[2], self._kin, self._kin_base,
+                        dk)
 
     def _chain_is_nearer(self, t):
         """True if the kinematics self._kin lie nearer the last base solve's than the

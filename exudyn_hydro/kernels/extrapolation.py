@@ -130,3 +130,30 @@ def field_sensitivity(p, base, inv_h, sens):
             sens[i, j] = s
             finite = finite and math.isfinite(s)
     return finite
+
+
+
+@jit
+def moved_start(base, start, sens, known, kin, kin_from, dk):
+    """start <- base + sum_k dk_k sens[k] (Pa), dk = kin - kin_from on the entries whose
+    field derivative is known (``known``; dk: scratch of kin's size): a field solved at
+    the kinematics kin_from carried to kin to first order, with the derivatives sens (Pa
+    per unit of each kinematics entry) of the last Jacobian's columns. A cell that would
+    fall to zero absolute pressure or below keeps the base value (see predicted_start)."""
+    n1, n2 = base.shape
+    for i in range(n1):
+        for j in range(n2):
+            start[i, j] = base[i, j]
+    for k in range(kin.shape[0]):
+        d = kin[k] - kin_from[k] if known[k] else 0.0
+        dk[k] = d
+        if d == 0.0:
+            continue
+        sk = sens[k]
+        for i in range(n1):
+            for j in range(n2):
+                start[i, j] += d * sk[i, j]
+    for i in range(n1):
+        for j in range(n2):
+            if not start[i, j] > 0.0:
+                start[i, j] = base[i, j]
