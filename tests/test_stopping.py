@@ -37,3 +37,29 @@ def test_tolerance_bounds_the_error_left(model):
             worst = max(worst, np.abs(f._p - ref).max() / pressure_span(ref, 1.0))
         f.commit()
     assert worst < TOL, worst
+
+
+def test_solve_tolerance_serves_one_solve():
+    """``solve_tolerance`` loosens the next solve only: that solve's error is within the
+    loose tolerance and its iterations fewer; the solve after it is back at the film's
+    own tolerance (the same field as a solve that was never loosened), and the film's
+    iteration count (``iterations_total``) adds up the solves' own counts."""
+    f = grooved_film("two-phase", 32, 8)
+    steps = list(orbit_steps(f, 0.03, 12))
+    for kin, dt in steps[:10]:
+        f.tolerance = TOL
+        f.solve_kin(kin, dt)
+        f.commit()
+    kin, dt = steps[10]
+    f.solve_kin(kin, dt)
+    tight, n_tight = f._p.copy(), int(f.out[f._OUT_ITER])
+    n0 = f.iterations_total
+    f.solve_tolerance(1e-4)
+    f.solve_kin(kin, dt)
+    loose, n_loose = f._p.copy(), int(f.out[f._OUT_ITER])
+    f.solve_kin(kin, dt)
+    again = int(f.out[f._OUT_ITER])
+    assert n_loose < n_tight
+    assert np.abs(loose - tight).max() < 1e-4 * pressure_span(tight, 1.0)
+    np.testing.assert_array_equal(f._p, tight)
+    assert f.iterations_total - n0 == n_loose + again

@@ -209,7 +209,7 @@ class Coupling:
         #: a time (``RotorModel.hooks``) the wall times overlap, the CPU times add up; on
         #: one thread it is the wall time of the solves
         self.solve_cpu = 0.0
-        self.iterations = 0         #: film iterations so far, all films of the element
+        self._iter0 = 0             # the films' iterations before the element (iterations)
         self._tol_factor = 1.0      # tolerance factor of the next solves (see force)
         self._base_tol = 1.0        # the factor of the last base solve
         self._calls_in_step = 0     # base solves since the last commit
@@ -252,12 +252,10 @@ class Coupling:
         c0 = time.thread_time() if threaded else 0.0
         t0 = time.perf_counter()
         loose = self._tol_factor
-        films = self._loose_films() if loose != 1.0 else ()
-        tols = []
-        for f in films:
-            tol = f._prm.item(11)       # a float: numpy scalars are slower here
-            tols.append(tol)
-            f._prm[11] = max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE))
+        if loose != 1.0:
+            for f in self._loose_films():
+                tol = f._prm.item(11)       # a float: numpy scalars are slower here
+                f.solve_tolerance(max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE)))
         try:
             out = self._solve(dt)
         except FilmConvergenceError as e:
@@ -270,16 +268,21 @@ class Coupling:
             self.error = msg
             self._reg["filmError"] = msg
             raise FloatingPointError(msg) from e
-        finally:
-            for f, tol in zip(films, tols):
-                f._prm[11] = tol
         wall = time.perf_counter() - t0
         self.solve_time += wall
         self.solve_cpu += (time.thread_time() - c0) if threaded else wall
         self.n_solves += 1
-        for f in self._film_list():
-            self.iterations += int(f.out.item(f._OUT_ITER))
         return out
+
+    @property
+    def iterations(self):
+        """Film iterations of the element's films since it was made (-): the films count
+        them (``FilmHistory.iterations_total``)."""
+        return sum(f.iterations_total for f in self._film_list()) - self._iter0
+
+    def _count_from_here(self):
+        """Count the films' iterations from now on (when the films are set up)."""
+        self._iter0 = sum(f.iterations_total for f in self._film_list())
 
     def _film_list(self):
         """The element's films, listed once (they are fixed once the element exists)."""
@@ -548,6 +551,7 @@ class JournalFilmLoads:
         self.half_length = 0.5 * g.length
         self.contact_stiffness = float(contact_stiffness)
         self.contact_delta = CONTACT_SMOOTHING * g.clearance
+        self._count_from_here()
         self._kin = np.zeros(11)
         self._kin_base = np.zeros(11)
         self._frel = np.zeros(6)
@@ -711,6 +715,7 @@ class ThrustFilmLoads:
 
     def _setup_bearing(self, bearing):
         self.bearing = bearing
+        self._count_from_here()
         self._kin = np.zeros(7)        # u, tilt_x, tilt_y, vu, wx, wy, omega
         self._kin_base = np.zeros(7)
 

@@ -43,6 +43,10 @@ SEPARABLE_DEFAULT = True
 #: The separable solver's five arrays in the kernels' workspace tuple ``_mg`` (plan,
 #: cells, scratch: kernels/separable.py), between bsrc and the direct solver's scratch.
 _SEP_SLOTS = slice(13, 18)
+#: Entries of the kernels' control vector ``_ext`` (kernels/film_solve.py): 0-5 the warm
+#: start, 6-7 the balance on demand, 8 the one-shot tolerance of the next solve
+#: (``solve_tolerance``), 9 the iterations so far, 10 the last solve's tolerance.
+_EXT_SIZE = 11
 #: Models solved as a full film (F = 1 everywhere).
 _FULL_FILM_MODELS = frozenset((C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD))
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
@@ -110,7 +114,7 @@ class FilmHistory:
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
                     np.zeros(shape), np.zeros(shape)) + SEP.dummy() + (
                     np.zeros(DIRECT.workspace_shape(n1, n2)), np.zeros((3, n1, n2)),
-                    np.zeros(8))
+                    np.zeros(_EXT_SIZE))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
         self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
@@ -166,21 +170,24 @@ class FilmHistory:
         """Turn the kernel's status into a ValueError / FilmConvergenceError."""
         self._solved = True
         self._hold_fresh = False
-        self._fell_back = self._frozen is not None and self._ext[1] == 0.0
+        self._fell_back = self._frozen is not None and self._ext.item(1) == 0.0
         if self._fell_back:
             # the solve fell back to an operator of its own state: put the frozen one back,
             # so that every solve until the next commit starts from the same operator
             self._restore_operator(self._frozen)
         o = self.out
         status = o.item(self._OUT_STATUS)
+        if status == 1.0:
+            return
         if status < 0:
+            self._ext[8] = 0.0      # the kernel stopped before it used the tolerance
             bad = [n for n, v in zip(self.KIN_NAMES, kin) if not np.isfinite(v)]
             raise ValueError(f"kinematics {bad} must be finite")
         if status == 0 and self.on_fail == "raise":
             raise FilmConvergenceError(
                 f"{self._KIND} ({self.cavitation}, {self._grid_label()}) did not converge in "
                 f"{int(o[self._OUT_ITER])} iterations: relative update "
-                f"{o[self._OUT_UPDATE]:.3e} > tol {self._prm[11]:.1e}, residual "
+                f"{o[self._OUT_UPDATE]:.3e} > tol {self._ext[10]:.1e}, residual "
                 f"{o[self._OUT_RESIDUAL]:.3e}",
                 o[self._OUT_UPDATE], o[self._OUT_RESIDUAL], int(o[self._OUT_ITER]))
 
@@ -265,9 +272,13 @@ class FilmHistory:
             elif self._hold_reuse:
                 self._save_hold()     # this solve changes the fields that later ones need
             self._ext[3] = 1.0
-        order = self._extrapolation_order()
-        if order == 3 and self._third < CUBIC_GATE * self._prm.item(11):
-            order = 2
+        order = self._order
+        if order is None:
+            order = self._order = self._extrapolation_order()
+        if order == 3:
+            tol = self._ext.item(8) or self._prm.item(11)      # this solve's tolerance
+            if self._third < CUBIC_GATE * tol:
+                order = 2
         # the weights depend on the history only through commits (which clear the key),
         # and 1/dt on dt, so the solves of one time step set them once
         key = (order, dt)
@@ -286,9 +297,20 @@ class FilmHistory:
         if order > 1 and ext[0] != 0.0 and self.model == C.Cavitation.TWO_PHASE:
             ext[5] = dt / self._dt_accepted
 
+    @property
+    def extrapolate(self):
+        """Warm-start extrapolation in time (see ``_allocate_workspace``): 3, 2, 1, 0 /
+        False, or True (the model's default order)."""
+        return self._extrapolate
+
+    @extrapolate.setter
+    def extrapolate(self, order):
+        self._extrapolate = order
+        self._order = None          # _prepare_step's cached _extrapolation_order()
+
     def _extrapolation_order(self):
         """The polynomial order that ``extrapolate`` asks for (before the cubic gate)."""
-        order = self.extrapolate
+        order = self._extrapolate
         if order is True:
             return self._default_order
         return int(order)
@@ -349,6 +371,17 @@ class FilmHistory:
     def _reference_conductances(self):
         """(g1, g2) face conductances (kg/(s Pa)) of a reference state (subclasses)."""
         raise NotImplementedError
+
+    def solve_tolerance(self, tol):
+        """Solve the next solve (only that one) to the relative tolerance ``tol`` (-)
+        instead of ``tolerance``; 0: to ``tolerance``. For an element's looser residual
+        solves (elements._coupling); not checked: 0 <= tol < 1."""
+        self._ext[8] = tol
+
+    @property
+    def iterations_total(self):
+        """Iterations of all solves of this film so far (-)."""
+        return int(self._ext[9])
 
     @property
     def tolerance(self):

@@ -293,7 +293,9 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     j = 0, outflow at j = n2, storage rate, balance error) in kg/s; supply_out[k] <- mass
     flow fed by supply feature k (kg/s) (film_balance). ext[6] != 0: a converged solve
     leaves the balance for later (ext[7] <- 2 if the separable CG converged, else 1;
-    0 when the balance was formed here; FilmHistory.flows_on_demand).
+    0 when the balance was formed here; FilmHistory.flows_on_demand). ext[8] > 0: the
+    tolerance of this solve instead of prm[11] (reset to 0; ext[10] <- the tolerance
+    used); ext[9] += the iterations.
     """
     n1, n2 = p.shape
     model = int(prm[7])
@@ -316,7 +318,11 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             for j in range(n2):
                 dF[i, j] = 0.0
     inv_dt = prm[13]
-    tol = prm[11]
+    # ext[8] > 0: this solve's own tolerance (an element's looser residual solves,
+    # elements._coupling), used once; ext[10] <- the tolerance used
+    tol = ext[8] if ext[8] > 0.0 else prm[11]
+    ext[8] = 0.0
+    ext[10] = tol
     max_iter = int(prm[12])
     Fb_lo = prm[14]
     Fb_hi = prm[15]
@@ -428,6 +434,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
             if stats[3] == 1.0 or not (early or lim < max_iter):
                 break
         stats[0] = used
+    ext[9] += stats[0]      # the film's iterations so far (FilmHistory.iterations_total)
     if ext[6] == 0.0 or stats[3] != 1.0:
         film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
                      supply_out, flows, R, bsrc, sw, stats, done)
