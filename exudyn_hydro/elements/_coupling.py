@@ -116,10 +116,18 @@ CHAIN_BASE_SOLVES = True
 #: it (1e-4 of the weight in the run-up driver), not more; run-up trajectories do not
 #: change between film tolerances 1e-9 and 1e-6 (ONLINE_FILM_TOLERANCE). The accuracy
 #: of the factors is measured by ``scripts/bench_bearings.py --reference``.
+#: The predictor's solve only sets Newton's first update, which the later residuals
+#: correct: on scripts/bench_bearings.py's cases (400 steps, --reference) solving it to
+#: 1e-4 instead of 1e-5 left the force calls, the evaluations and the trajectories'
+#: difference to the reference the same (Jeffcott 1.62e-9 against 1.68e-9 m,
+#: semi-floating ring 1.32e-9 against 1.33e-9 m two-phase, 1.6e-9 against 3.7e-9 m
+#: half-Sommerfeld; time-step errors 1e-7 .. 7e-6 m) and cut the two-phase film
+#: iterations per solve from 3.09 to 2.47 (Jeffcott) and 3.05 to 2.81 (ring).
 RESIDUAL_FACTOR = 10.0
-PREDICTOR_FACTOR = 100.0
-#: ... but never looser than this (-), nor than the film's own tolerance.
+PREDICTOR_FACTOR = 1000.0
+#: ... but never looser than these (-), nor than the film's own tolerance.
 MAX_RESIDUAL_TOLERANCE = 1e-5
+MAX_PREDICTOR_TOLERANCE = 1e-4
 #: Not for the complementarity models: while their cavitated set still changes, the
 #: update-based stopping test is no bound on the error (a semi-floating ring with
 #: Swift-Stieber films started in contact then failed in Newton, tests/
@@ -253,9 +261,11 @@ class Coupling:
         t0 = time.perf_counter()
         loose = self._tol_factor
         if loose != 1.0:
+            cap = (MAX_PREDICTOR_TOLERANCE if loose > RESIDUAL_FACTOR
+                   else MAX_RESIDUAL_TOLERANCE)
             for f in self._loose_films():
                 tol = f._prm.item(11)       # a float: numpy scalars are slower here
-                f.solve_tolerance(max(tol, min(tol * loose, MAX_RESIDUAL_TOLERANCE)))
+                f.solve_tolerance(max(tol, min(tol * loose, cap)))
         try:
             out = self._solve(dt)
         except FilmConvergenceError as e:
