@@ -138,12 +138,12 @@ _COMPLEMENTARITY = (C.Cavitation.REYNOLDS, C.Cavitation.JFO)
 #: previous Jacobian found, instead of from the base field itself (not for the
 #: complementarity models, whose cavitated set the start fixes).
 PREDICT_COLUMNS = True
-#: Inside ``held_differences``, a chained base solve (CHAIN_BASE_SOLVES) starts from the
-#: last base solve's field plus sum_k dk_k dp/dk_k, the kinematics' change since that
-#: solve times the field derivatives of the previous Jacobian's columns (not for the
-#: complementarity models).
+#: Inside ``held_differences``, a chained base solve (CHAIN_BASE_SOLVES) of a film of
+#: _MOVED_CHAIN_MODELS starts from the last base solve's field plus sum_k dk_k dp/dk_k,
+#: the kinematics' change since that solve times the field derivatives of the previous
+#: Jacobian's columns.
 PREDICT_CHAIN = True
-#: ... for the films of these models only: on scripts/bench_bearings.py's
+#: Two-phase films only: on scripts/bench_bearings.py's
 #: semi-floating-ring case a two-phase film's chained solves then take 2.8 instead of 4.0
 #: iterations (the thrust films 2.6 instead of 3.9), while half-Sommerfeld films, whose
 #: conjugate gradients converge from the unmoved field in 1.4 iterations (the thrust

@@ -10,7 +10,8 @@ film computes it once per time step (Python: ~12 us, a tenth of a warm full-film
 ``shift_history`` moves the accepted fields one place back at a commit, so that they are
 the p_n, p_n-1, ... the next warm start extrapolates from, and measures their third
 difference in the same pass; ``predicted_start`` and ``field_sensitivity`` extrapolate a
-Jacobian column's start from the previous Jacobian's field derivatives.
+Jacobian column's start from the previous Jacobian's field derivatives, ``moved_start`` a
+chained Newton residual's start from the previous residual's field.
 """
 import math
 
@@ -130,7 +131,6 @@ def field_sensitivity(p, base, inv_h, sens):
             sens[i, j] = s
             finite = finite and math.isfinite(s)
     return finite
-
 
 
 @jit
