@@ -134,6 +134,48 @@ def test_single_use_hold_starts_like_a_held_copy(model):
         assert np.array_equal(f.solve_kin(k, DT), g.solve_kin(k, DT))
 
 
+@pytest.mark.parametrize("fresh", [True, False])
+def test_moved_start_carries_the_held_field(fresh):
+    """move_held_start starts the next solve from the held field plus the kinematics'
+    change times the given derivatives -- also after other solves have changed the
+    trial fields (a Jacobian's columns): with a zero change the solve equals, bit for
+    bit, the held solve without the move; with derivatives of a real difference it
+    starts nearer (fewer iterations: measured 5 against 9)."""
+    f, kin = settled("two-phase")
+    g, _ = settled("two-phase")
+    k2 = kin.copy()
+    k2[0] += 2e-3 * C
+    for x in (f, g):
+        x.solve_kin(kin, DT)
+        x.hold_start()
+    # the field derivative along kin[0] from a held difference of 1e-4 c
+    kd = kin.copy()
+    kd[0] += 1e-4 * C
+    base = f.pressure.copy()
+    f.solve_kin(kd, DT)
+    g.solve_kin(kd, DT)
+    sens = np.zeros((kin.size,) + base.shape)
+    sens[0] = (f.pressure - base) / (1e-4 * C)
+    known = np.zeros(kin.size, bool)
+    known[0] = True
+    if fresh:                        # back to the held fields, as a new hold of the base
+        for x in (f, g):
+            x.release_start()
+            x.solve_kin(kin, DT)
+            x.hold_start(reuse=False)
+    dk = np.zeros(kin.size)
+    f.move_held_start(sens, known, kin, kin, dk)      # no change: the held start itself
+    assert np.array_equal(f.solve_kin(kin, DT), g.solve_kin(kin, DT))
+    for x in (f, g):
+        x.release_start()
+        x.solve_kin(kin, DT)
+        x.hold_start()
+    f.move_held_start(sens, known, k2, kin, dk)
+    moved = int(f.solve_kin(k2, DT)[f._OUT_ITER])
+    held = int(g.solve_kin(k2, DT)[g._OUT_ITER])
+    assert moved < held, (moved, held)
+
+
 def test_hold_before_a_solve_is_an_error():
     with pytest.raises(RuntimeError, match="before any solve"):
         film("half-sommerfeld").hold_start()

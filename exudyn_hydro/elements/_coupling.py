@@ -33,7 +33,7 @@ from .._checks import check_open_unit
 from .. import constants as C
 from ..films._base import FilmConvergenceError
 from ..kernels import coupling_maps as CM
-from ..kernels.extrapolation import predicted_start, field_sensitivity, moved_start
+from ..kernels.extrapolation import predicted_start, field_sensitivity
 
 #: Relative position step of the film Jacobian (-, of the clearance).
 POSITION_STEP = 1e-5
@@ -443,9 +443,7 @@ class Coupling:
             buf = self._sens.get(k)
             if buf is None or not f.held or f.model not in _MOVED_CHAIN_MODELS:
                 continue
-            # held_pressure copies the held field aside; the trial field is still it
-            moved_start(f._p, f.held_pressure, buf[1], buf[2], self._kin, self._kin_base,
-                        dk)
+            f.move_held_start(buf[1], buf[2], self._kin, self._kin_base, dk)
 
     def _chain_is_nearer(self, t):
         """True if the kinematics self._kin lie nearer the last base solve's than the

@@ -12,7 +12,8 @@ from ..kernels import direct as DIRECT
 from ..kernels import separable as SEP
 from ..kernels.film_solve import (build_full_film_operator,
                                   balance_on_demand)
-from ..kernels.extrapolation import extrapolation_weights as _lagrange, shift_history
+from ..kernels.extrapolation import (extrapolation_weights as _lagrange, shift_history,
+                                      moved_start)
 
 #: Commits after which a frozen full-film operator is rebuilt even if the solves have not
 #: slowed down (its state drifts from the current one).
@@ -255,6 +256,24 @@ class FilmHistory:
         self._check_hold_kept()
         self._hold_fresh = False
         return self._p_hold
+
+    def move_held_start(self, sens, known, kin, kin_from, dk):
+        """Start the next solve from the held pressure field (``hold_start``), solved at
+        the kinematics ``kin_from``, carried to ``kin`` to first order: p_held + sum_k
+        (kin_k - kin_from_k) sens[k] over the entries whose derivative is ``known``
+        (sens: Pa per unit of each kinematics entry; dk: scratch of kin's size;
+        extrapolation.moved_start)."""
+        if not self._held:
+            raise RuntimeError("move_held_start() without a held start")
+        self._save_hold()
+        self._check_hold_kept()
+        moved_start(self._p_hold, self._p, sens, known, kin, kin_from, dk)
+        if self.model not in _FULL_FILM_MODELS:
+            self._F[:] = self._F_hold
+        # the next solve starts from the trial fields as they are now; the held copy is
+        # no longer its start
+        self._hold_fresh = True
+        self._hold_saved = False
 
     def release_start(self):
         """Back to solves that start from the accepted history (see ``hold_start``)."""
