@@ -40,6 +40,18 @@ def settled(model):
     return f, kin
 
 
+def solved_pair(entry, step, model="two-phase"):
+    """Two identical settled films, both solved at the trial kinematics kin: (f, g, kin,
+    k2), k2 = kin with ``step`` (m) added to entry ``entry``."""
+    f, kin = settled(model)
+    g, _ = settled(model)
+    k2 = kin.copy()
+    k2[entry] += step
+    for x in (f, g):
+        x.solve_kin(kin, DT)
+    return f, g, kin, k2
+
+
 @pytest.mark.parametrize("model", ["half-sommerfeld", "two-phase", "jfo"])
 def test_held_difference_is_the_derivative_in_fewer_iterations(model):
     f, kin = settled(model)
@@ -67,12 +79,8 @@ def test_held_difference_is_the_derivative_in_fewer_iterations(model):
 def test_after_release_solves_are_a_function_of_the_state(release):
     """f holds, solves a perturbed state and releases (or commits); g does the same and
     releases explicitly (or never held): their next solves must be identical."""
-    f, kin = settled("two-phase")
-    g, _ = settled("two-phase")
-    k2 = kin.copy()
-    k2[1] += 1e-3 * C
+    f, g, kin, k2 = solved_pair(1, 1e-3 * C)
     for x in (f, g):
-        x.solve_kin(kin, DT)
         x.hold_start()
         x.solve_kin(k2, DT)
         getattr(x, release)()
@@ -111,12 +119,7 @@ def test_single_use_hold_starts_like_a_held_copy(model):
     """hold_start(reuse=False) (Newton's chained base solves) copies nothing aside: its
     one solve equals, bit for bit, the same solve after a hold_start() that does; a second
     solve from it is refused, and reuse_hold() makes it an ordinary hold again."""
-    f, kin = settled(model)
-    g, _ = settled(model)
-    k2 = kin.copy()
-    k2[1] += 1e-3 * C
-    for x in (f, g):
-        x.solve_kin(kin, DT)
+    f, g, kin, k2 = solved_pair(1, 1e-3 * C, model)
     f.hold_start(reuse=False)
     g.hold_start()
     assert np.array_equal(f.solve_kin(k2, DT), g.solve_kin(k2, DT))
@@ -141,12 +144,8 @@ def test_moved_start_carries_the_held_field(fresh):
     trial fields (a Jacobian's columns): with a zero change the solve equals, bit for
     bit, the held solve without the move; with derivatives of a real difference it
     starts nearer (fewer iterations: measured 5 against 9)."""
-    f, kin = settled("two-phase")
-    g, _ = settled("two-phase")
-    k2 = kin.copy()
-    k2[0] += 2e-3 * C
+    f, g, kin, k2 = solved_pair(0, 2e-3 * C)
     for x in (f, g):
-        x.solve_kin(kin, DT)
         x.hold_start()
     # the field derivative along kin[0] from a held difference of 1e-4 c
     kd = kin.copy()
