@@ -402,18 +402,20 @@ class Coupling:
         """Newton's residual evaluation at self._kin: the raw output of the solve, with the
         tolerance of RESIDUAL_FACTOR / PREDICTOR_FACTOR inside ``held_differences``."""
         factor = 1.0
+        films = self._film_list()
         if t != self._t_base:
             # a new step, or the integrator retrying one with a smaller step: not a
             # continuation of the last base solve's Newton iterations
             self._calls_in_step = 0
             self._t_base = t
-            for f in self._film_list():
+            for f in films:
                 f.release_start()
-        if self.chain and self._reg.get(_HELD_KEY, False):
+        held = self.chain and self._reg.get(_HELD_KEY, False)
+        if held:
             factor = PREDICTOR_FACTOR if self._calls_in_step == 0 else RESIDUAL_FACTOR
             if self._calls_in_step > 0:
                 if not self._chain_is_nearer(t):
-                    for f in self._film_list():
+                    for f in films:
                         f.release_start()
                 elif PREDICT_CHAIN:
                     self._move_chained_starts()
@@ -428,7 +430,10 @@ class Coupling:
         self._kin, self._kin_base = self._kin_base, self._kin
         self._last_is_base = True
         self.n_base += 1
-        self._held_base()
+        if held and CHAIN_BASE_SOLVES:
+            # _held_base, with the test above
+            for f in films:
+                f.hold_start(reuse=False)
         return out
 
     def _move_chained_starts(self):
@@ -436,14 +441,27 @@ class Coupling:
         field carried to the new kinematics with the field derivatives of the film's last
         Jacobian (``PREDICT_CHAIN``, films of _MOVED_CHAIN_MODELS; the others, and films
         without derivatives yet, start from the field itself)."""
+        moved = self._moved_films()
+        if not moved:
+            return
         dk = self._dk_buf
         if dk is None or dk.size != self._kin.size:
             dk = self._dk_buf = np.zeros(self._kin.size)
-        for k, f in enumerate(self._film_list()):
+        for k, f in moved:
             buf = self._sens.get(k)
-            if buf is None or not f.held or f.model not in _MOVED_CHAIN_MODELS:
+            if buf is None or not f.held:
                 continue
             f.move_held_start(buf[1], buf[2], self._kin, self._kin_base, dk)
+
+    def _moved_films(self):
+        """(index, film) of the element's films whose chained starts are moved
+        (_MOVED_CHAIN_MODELS), listed once: a half-Sommerfeld element has none and skips
+        the loop."""
+        mf = self.__dict__.get("_moved")
+        if mf is None:
+            mf = self._moved = tuple((k, f) for k, f in enumerate(self._film_list())
+                                     if f.model in _MOVED_CHAIN_MODELS)
+        return mf
 
     def _chain_is_nearer(self, t):
         """True if the kinematics self._kin lie nearer the last base solve's than the
@@ -464,6 +482,11 @@ class Coupling:
         scale = self._scale_buf
         if scale is None or scale.size != self._kin.size:
             scale = self._scale_buf = np.ones(self._kin.size)
+        return self._nearer(ka, kp, w, scale)
+
+    def _nearer(self, ka, kp, w, scale):
+        """``CM.nearer_to_base`` of self._kin in the units ``_fill_kin_scale`` puts into
+        the scratch ``scale``; the rotor couplings do both in one numba call."""
         self._fill_kin_scale(scale)
         return CM.nearer_to_base(self._kin, self._kin_base, ka, kp, w, scale)
 
@@ -648,6 +671,10 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     def _fill_kin_scale(self, scale):
         CM.journal_kin_scale(self._kin, self.clearance, self.half_length, scale)
 
+    def _nearer(self, ka, kp, w, scale):
+        return CM.journal_nearer(self._kin, self._kin_base, ka, kp, w, self.clearance,
+                                 self.half_length, scale)
+
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)
         self._base_solve(t)         # _film_loads formed self._frel and self._f
@@ -765,6 +792,10 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
 
     def _fill_kin_scale(self, scale):
         CM.thrust_kin_scale(self._kin, self._scale[0], self._scale[1], scale)
+
+    def _nearer(self, ka, kp, w, scale):
+        return CM.thrust_nearer(self._kin, self._kin_base, ka, kp, w, self._scale[0],
+                                self._scale[1], scale)
 
     def force(self, t, q, q_t):
         self._set_kin(t, q, q_t)

@@ -459,7 +459,10 @@ class FilmHistory:
             raise RuntimeError("commit() before any solve")
         self._settle_flows()
         # the cubic gate's third difference, once the history holds four fields
-        third = self._n_commits >= 3 and self._extrapolation_order() >= 3
+        order = self._order
+        if order is None:
+            order = self._order = self._extrapolation_order()
+        third = self._n_commits >= 3 and order >= 3
         d3 = shift_history(self._p, self._F, self._p_acc, self._F_acc, self._p_prev,
                            self._fixed, third)
         if third:

@@ -206,6 +206,21 @@ def thrust_kin_scale(kin, total_clearance, radius, scale):
 
 
 @jit
+def journal_nearer(kin, base, acc, acc_prev, w, clearance, half_length, scale):
+    """nearer_to_base in the units of journal_kin_scale (into the scratch ``scale``): one
+    call per chained solve instead of two."""
+    journal_kin_scale(kin, clearance, half_length, scale)
+    return nearer_to_base(kin, base, acc, acc_prev, w, scale)
+
+
+@jit
+def thrust_nearer(kin, base, acc, acc_prev, w, total_clearance, radius, scale):
+    """nearer_to_base in the units of thrust_kin_scale (into the scratch ``scale``)."""
+    thrust_kin_scale(kin, total_clearance, radius, scale)
+    return nearer_to_base(kin, base, acc, acc_prev, w, scale)
+
+
+@jit
 def add_at(f, dofs, values):
     """f[dofs[k]] += values[k], a dof listed twice adding both (as np.add.at): a hook's
     generalised forces into the rotor's force vector (N, N m) in one call instead of
