@@ -123,7 +123,14 @@ CHAIN_BASE_SOLVES = True
 #: semi-floating ring 1.32e-9 against 1.33e-9 m two-phase, 1.6e-9 against 3.7e-9 m
 #: half-Sommerfeld; time-step errors 1e-7 .. 7e-6 m) and cut the two-phase film
 #: iterations per solve from 3.09 to 2.47 (Jeffcott) and 3.05 to 2.81 (ring).
-RESIDUAL_FACTOR = 10.0
+#: The later residuals at 1e-5 (100 times 1e-7, the cap) instead of 1e-6 (session 17):
+#: a load error of ~1e-5 of the bearing load, 10 times below Newton's absolute
+#: tolerance. The same cases: trajectories as close to the reference (Jeffcott 1.68e-9
+#: against 1.62e-9 m, ring 1.31e-9 against 1.36e-9 m two-phase, 2.46e-9 against 2.21e-9 m
+#: half-Sommerfeld; time-step errors 1e-7 .. 7e-6 m), the same force calls and
+#: evaluations, two-phase iterations per solve 2.09 -> 1.45 (Jeffcott) and 2.74 -> 2.28
+#: (ring); the coarse V4 run-up's displacements within 5.4e-11 m, its onset the same.
+RESIDUAL_FACTOR = 100.0
 PREDICTOR_FACTOR = 1000.0
 #: ... but never looser than these (-), nor than the film's own tolerance.
 MAX_RESIDUAL_TOLERANCE = 1e-5
