@@ -76,6 +76,11 @@ def test_balance_on_demand_equals_the_balance_of_every_solve(kind, model):
             _same(eager.result(), lazy.result())
         eager.commit()
         lazy.commit()
+        if k == 3:
+            # a restored state replaces the accepted fields again: the balance the commit
+            # left pending still reads the fraction field its solve was made against
+            for f in (eager, lazy):
+                f.set_state(f.get_state())
         if k % 2 == 1:
             # asked after the commit: still the committed solve's balance
             _same(eager.result(), lazy.result())

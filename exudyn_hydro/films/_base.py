@@ -123,6 +123,8 @@ class FilmHistory:
         self._sep = None        # the separable solver's arrays for this film (or None)
         self._separable = SEPARABLE_DEFAULT
         self._p_hold = np.empty(shape)
+        # the accepted fraction field of a solve whose balance is pending at a commit
+        self._F_kept = np.empty(shape)
         self._F_hold = np.ones(shape)
         self._held = False      # solves start from (_p_hold, _F_hold): see hold_start
         self._hold_fresh = False  # and (_p, _F) still equal them (hold_start)
@@ -439,13 +441,24 @@ class FilmHistory:
         if self._ext[7] != 0.0 and self.model not in _FULL_FILM_MODELS:
             self._balance_kernel()
 
+    def _keep_flows(self):
+        """At a commit, before the history shift: a pending balance of a mass-conserving
+        model reads the accepted fraction field, which the shift replaces. Keep that field
+        for it (control entry 7 + 2, kernels/film_solve.balance_on_demand) instead of
+        forming the balance: the bearing elements' films commit every time step and never
+        ask for it (64x16 two-phase: a copy instead of ~13 us of balance per commit)."""
+        e = self._ext.item(7)
+        if e != 0.0 and e <= 2.0 and self.model not in _FULL_FILM_MODELS:
+            self._F_kept[:] = self._F_acc
+            self._ext[7] = e + 2.0
+
     def _balance_kernel(self):
         """Form the balance the last solve left for later (kernels/film_solve.py), into
         ``out`` at the subclass's _OUT_FLOW_FIRST and _OUT_RESIDUAL."""
         mg = self._mg
         balance_on_demand(self._prm, self._p, self._F, self._g1, self._c1, self._g2,
                           self._c2, self._pb_lo, self._pb_hi, self._a, self._h, self._hdot,
-                          self._F_acc, self._fixed, self._w1, self._stats, self._supply_out,
+                          self._F_acc, self._F_kept, self._fixed, self._w1, self._stats, self._supply_out,
                           self.out, mg[11], mg[12], mg[15], self._ext, self._OUT_FLOW_FIRST,
                           self._OUT_RESIDUAL, self._balance_scale())
 
@@ -457,7 +470,7 @@ class FilmHistory:
         """Accept the last solve as the new history state (call at accepted time steps)."""
         if not getattr(self, "_solved", False):
             raise RuntimeError("commit() before any solve")
-        self._settle_flows()
+        self._keep_flows()
         # the cubic gate's third difference, once the history holds four fields
         order = self._order
         if order is None:

@@ -484,17 +484,21 @@ def balance_outputs(flows, scale, supply_out, out, first):
 
 
 @jit
-def balance_on_demand(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                      w1, stats, supply_out, out, R, bsrc, sw, ext, first, i_residual,
+def balance_on_demand(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, F_kept,
+                      fixed, w1, stats, supply_out, out, R, bsrc, sw, ext, first, i_residual,
                       scale):
     """The mass balance that the film's last solve left for later (ext[7] != 0,
     film_balance) into ``out`` (balance_outputs at ``first``; the normalised residual at
-    ``i_residual``) and ``supply_out``; nothing if there is none pending."""
-    if ext[7] == 0.0:
+    ``i_residual``) and ``supply_out``; nothing if there is none pending. ext[7] = 3 or 4:
+    a commit came after the solve, and its storage term takes the accepted fraction field
+    of that solve from F_kept (FilmHistory.commit kept it there) instead of F_acc."""
+    e = ext[7]
+    if e == 0.0:
         return
     flows = w1[0, :5]
-    film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_acc, fixed,
-                 supply_out, flows, R, bsrc, sw, stats, ext[7] == 2.0)
+    F_old = F_kept if e > 2.0 else F_acc
+    film_balance(prm, p, F, g1, c1, g2, c2, pb_lo, pb_hi, a_st, h, hdot, F_old, fixed,
+                 supply_out, flows, R, bsrc, sw, stats, e == 2.0 or e == 4.0)
     balance_outputs(flows, scale, supply_out, out, first)
     out[i_residual] = stats[2]
     ext[7] = 0.0
