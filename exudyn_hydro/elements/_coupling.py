@@ -396,10 +396,13 @@ class Coupling:
             known[j] = field_sensitivity(f.pressure, base, inv, sens[j])
         return out
 
-    def _held_base(self):
+    def _held_base(self, held=None):
         """After a base solve inside ``held_differences``: the step's following solves
-        start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them)."""
-        if self.chain and CHAIN_BASE_SOLVES and self._reg.get(_HELD_KEY, False):
+        start from its fields (``CHAIN_BASE_SOLVES``; ``commit`` releases them). held:
+        the caller's ``chain and inside held_differences`` if it has it."""
+        if held is None:
+            held = self.chain and self._reg.get(_HELD_KEY, False)
+        if held and CHAIN_BASE_SOLVES:
             for f in self._film_list():
                 # for the next solve only: Newton's next residual evaluation, which holds
                 # its own result in turn, or the Jacobian's columns (reuse_hold)
@@ -437,10 +440,7 @@ class Coupling:
         self._kin, self._kin_base = self._kin_base, self._kin
         self._last_is_base = True
         self.n_base += 1
-        if held and CHAIN_BASE_SOLVES:
-            # _held_base, with the test above
-            for f in films:
-                f.hold_start(reuse=False)
+        self._held_base(held)
         return out
 
     def _move_chained_starts(self):
@@ -473,7 +473,7 @@ class Coupling:
     def _chain_is_nearer(self, t):
         """True if the kinematics self._kin lie nearer the last base solve's than the
         accepted ones extrapolated linearly to t (the history's warm start), in the
-        film's own scales (``_fill_kin_scale``): the nearer start is the better one. At the
+        film's own scales (``_nearer``): the nearer start is the better one. At the
         integrator's predictor the extrapolation often is (Jeffcott bench: from the
         history 6.6 iterations, from the predictor's solve 8.0); in a violent start
         neither is near, and Newton's iterates jump about."""
@@ -493,7 +493,8 @@ class Coupling:
 
     def _nearer(self, ka, kp, w, scale):
         """``CM.nearer_to_base`` of self._kin in the units ``_fill_kin_scale`` puts into
-        the scratch ``scale``; the rotor couplings do both in one numba call."""
+        the scratch ``scale``; the rotor couplings form their units and test in one numba
+        call (``CM.journal_nearer``, ``CM.thrust_nearer``)."""
         self._fill_kin_scale(scale)
         return CM.nearer_to_base(self._kin, self._kin_base, ka, kp, w, scale)
 
@@ -675,9 +676,6 @@ class JournalCoupling(JournalFilmLoads, Coupling):
     def _loads(self, t, dt):
         return self._film_loads(t, dt)
 
-    def _fill_kin_scale(self, scale):
-        CM.journal_kin_scale(self._kin, self.clearance, self.half_length, scale)
-
     def _nearer(self, ka, kp, w, scale):
         return CM.journal_nearer(self._kin, self._kin_base, ka, kp, w, self.clearance,
                                  self.half_length, scale)
@@ -796,9 +794,6 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     def _loads(self, t, dt):
         """Net axial force and tilting moments on the runner (N, N m)."""
         return self._timed_solve(t, dt)[0:3]
-
-    def _fill_kin_scale(self, scale):
-        CM.thrust_kin_scale(self._kin, self._scale[0], self._scale[1], scale)
 
     def _nearer(self, ka, kp, w, scale):
         return CM.thrust_nearer(self._kin, self._kin_base, ka, kp, w, self._scale[0],

@@ -458,9 +458,9 @@ class FilmHistory:
         mg = self._mg
         balance_on_demand(self._prm, self._p, self._F, self._g1, self._c1, self._g2,
                           self._c2, self._pb_lo, self._pb_hi, self._a, self._h, self._hdot,
-                          self._F_acc, self._F_kept, self._fixed, self._w1, self._stats, self._supply_out,
-                          self.out, mg[11], mg[12], mg[15], self._ext, self._OUT_FLOW_FIRST,
-                          self._OUT_RESIDUAL, self._balance_scale())
+                          self._F_acc, self._F_kept, self._fixed, self._w1, self._stats,
+                          self._supply_out, self.out, mg[11], mg[12], mg[15], self._ext,
+                          self._OUT_FLOW_FIRST, self._OUT_RESIDUAL, self._balance_scale())
 
     def _balance_scale(self):
         """Factor of the flows in ``out`` (1; a thrust film of one segment: the ring)."""
