@@ -60,13 +60,13 @@ def test_direct_newton_is_opt_in_and_only_for_narrow_films():
     assert not f.direct
     f.direct = True
     assert f.direct
-    wide = eh.JournalFilm(geo, n_circ=64, n_axial=16)
+    wide = eh.JournalFilm(geo, n_circ=64, n_axial=D.DIRECT_MAX_N2 + 2)
     wide.direct = True
     assert not wide.direct
 
 
 def test_workspace_only_for_narrow_films():
-    assert D.workspace_shape(64, 16) == (1, 1, 1, 1)
+    assert D.workspace_shape(64, D.DIRECT_MAX_N2 + 2) == (1, 1, 1, 1)
     assert D.workspace_shape(24, D.DIRECT_MAX_N2)[:2] == (2, 3 * 24 + 1)
 
 
@@ -125,4 +125,95 @@ def test_checkpoint_keeps_the_factors():
     kin = a.kinematics(ex=3e-6, ey=-5e-6, vx=1e-3, omega_journal=2000.0)
     oa = a.solve_kin(kin, 5e-5).copy()
     ob = b.solve_kin(kin, 5e-5).copy()
+    assert np.array_equal(oa, ob)
+
+
+# ---------------------------------------------------------------- thrust films
+
+def _thrust_film(tol=1e-7, cavitation="two-phase", n_phi=12, n_r=8):
+    """The grooved taper-land bench pad of scripts/bench_thrust.py (8 pads, fed grooves at
+    3 bar), one film of the double-acting bearing."""
+    from exudyn_hydro.films.thrust import ThrustPadGeometry, ThrustFilm
+    d = np.radians
+    geo = ThrustPadGeometry(8, 6e-3, 12e-3, d(9), 100e-6, d(27), 20e-6, d(9),
+                            feed_width=d(4.5), feed_radii=(6e-3, 8e-3))
+    return ThrustFilm(geo, eh.DEFAULT_OIL, clearance=15e-6, n_phi=n_phi, n_r=n_r,
+                      supply_pressure=3e5, temperature=380.0, radial="nodes",
+                      cavitation=cavitation, tol=tol)
+
+
+def _thrust_transient(f, n=40, held=False):
+    """Loads (F_z, M_x, M_y) per step along a precessing tilt with an axial oscillation
+    (bench_thrust's transient, 0.126 rad per step); ``held``: each step also solves a
+    difference trial started from the step's solve (hold_start), as the elements' Newton
+    evaluations do, before the step's state is solved again and committed."""
+    om = 15708.0
+    dt = 0.126 / om
+    z0, tau = 13e-6, 2e-5
+    out = []
+    for k in range(n):
+        a = 0.126 * k
+        kin = f.kinematics(z=z0 * (1 + 0.05 * np.sin(a)), tilt_x=tau * np.cos(a),
+                           tilt_y=tau * np.sin(a), vz=0.05 * z0 * om * np.cos(a),
+                           wx=-tau * om * np.sin(a), wy=tau * om * np.cos(a),
+                           omega_runner=om)
+        f.solve_kin(kin, dt)
+        if held:
+            f.hold_start()
+            k2 = kin.copy()
+            k2[0] += 1e-9
+            f.solve_kin(k2, dt)
+            assert f.out[K_STATUS] == 1.0
+            f.release_start()
+            f.solve_kin(kin, dt)
+        assert f.out[K_STATUS] == 1.0
+        out.append(f.out[0:3].copy())
+        f.commit()
+    return np.array(out)
+
+
+K_STATUS = 12   # kernels.thrust_film.OUT_STATUS
+
+
+def test_two_phase_thrust_films_default_to_direct_newton():
+    f = _thrust_film()
+    assert f.direct
+    assert f._ext[11] == 1.0        # held starts too (film_solve.solve_film)
+    assert not _thrust_film(cavitation="half-sommerfeld").direct
+    j = eh.JournalFilm(eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6),
+                       n_circ=24, n_axial=6)
+    j.direct = True
+    assert j._ext[11] == 0.0        # a journal film's held starts stay with the sweeps
+    from exudyn_hydro.kernels import thrust_film as TK
+    assert TK.OUT_STATUS == K_STATUS
+
+
+@pytest.mark.parametrize("held", [False, True])
+def test_direct_thrust_film_agrees_with_the_line_sweeps(held):
+    """Along the transient, direct Newton (chord steps on kept factors; with ``held`` also
+    for the held starts) and the line-multigrid solver give the same loads to the
+    tolerance's accuracy against a tight reference."""
+    fd = _thrust_film()
+    fm = _thrust_film()
+    fm.direct = False
+    ref = _thrust_film(tol=1e-11)
+    ref.direct = False
+    Ld = _thrust_transient(fd, held=held)
+    Lm = _thrust_transient(fm, held=held)
+    Lr = _thrust_transient(ref)
+    for col in range(3):
+        scale = np.abs(Lr[:, col]).max()
+        # measured 5e-8 (direct) and 2e-8 (line sweeps) of the scale at tol 1e-7
+        assert np.abs(Ld[:, col] - Lr[:, col]).max() < 5e-7 * scale
+        assert np.abs(Lm[:, col] - Lr[:, col]).max() < 5e-7 * scale
+
+
+def test_direct_thrust_checkpoint_keeps_the_factors():
+    a = _thrust_film()
+    _thrust_transient(a, n=12)
+    b = _thrust_film()
+    b.set_state(a.get_state())
+    kin = a.kinematics(z=12e-6, tilt_x=1e-5, omega_runner=15708.0)
+    oa = a.solve_kin(kin, 8e-6).copy()
+    ob = b.solve_kin(kin, 8e-6).copy()
     assert np.array_equal(oa, ob)

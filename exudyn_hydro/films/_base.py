@@ -37,6 +37,8 @@ CUBIC_GATE = 3.0
 #: (as now) the counts are the iterative solver's to the digit, and the run took 166 s
 #: against 163 s (session 9, side by side).
 DIRECT_DEFAULT = False
+#: The direct solver's scratch of a film it does not serve (or that does not use it).
+_NO_DIRECT = np.zeros((1, 1, 1, 1))
 #: Default of ``FilmHistory.separable``: full-film solves (half-Sommerfeld, full Sommerfeld)
 #: by conjugate gradients with the separable preconditioner of kernels/separable.py on the
 #: films it serves, instead of the line sweeps and multigrid.
@@ -46,8 +48,9 @@ SEPARABLE_DEFAULT = True
 _SEP_SLOTS = slice(13, 18)
 #: Entries of the kernels' control vector ``_ext`` (kernels/film_solve.py): 0-5 the warm
 #: start, 6-7 the balance on demand, 8 the one-shot tolerance of the next solve
-#: (``solve_tolerance``), 9 the iterations so far, 10 the last solve's tolerance.
-_EXT_SIZE = 11
+#: (``solve_tolerance``), 9 the iterations so far, 10 the last solve's tolerance, 11 held
+#: starts by direct Newton too (``_DIRECT_HELD``).
+_EXT_SIZE = 12
 #: Models solved as a full film (F = 1 everywhere).
 _FULL_FILM_MODELS = frozenset((C.Cavitation.NONE, C.Cavitation.HALF_SOMMERFELD))
 #: Models whose default warm start (``extrapolate=True``) is quadratic, not cubic.
@@ -87,6 +90,12 @@ class FilmHistory:
     KIN_NAMES = ()
     _OUT_STATUS = _OUT_ITER = _OUT_UPDATE = _OUT_RESIDUAL = _OUT_FLOW_FIRST = 0
     _KIND = "film"
+    #: Held starts (``hold_start``) of a film solved by direct Newton go by it too.
+    _DIRECT_HELD = False
+
+    def _direct_default(self):
+        """Initial value of ``direct`` (DIRECT_DEFAULT; a subclass may choose by model)."""
+        return DIRECT_DEFAULT
 
     def _allocate_workspace(self, n1, n2, n_supply, out_size):
         """Preallocate fields, face coefficients and scratch of an (n1, n2) film once."""
@@ -114,12 +123,14 @@ class FilmHistory:
                     MG.allocate(plan), np.zeros((8, max(n1, 1))), np.zeros((8, max(n2, 1))),
                     np.zeros((4, n1, n2)), np.zeros((n2, 2)), np.zeros((3, n1, n2)),
                     np.zeros(shape), np.zeros(shape)) + SEP.dummy() + (
-                    np.zeros(DIRECT.workspace_shape(n1, n2)), np.zeros((3, n1, n2)),
-                    np.zeros(_EXT_SIZE))
+                    _NO_DIRECT, np.zeros((3, n1, n2)), np.zeros(_EXT_SIZE))
         self._p_prev = self._mg[-2]
         self._ext = self._mg[-1]
-        self._dw = self._mg[-3]     # direct Newton's scratch (kernels/direct.py)
-        self.direct = DIRECT_DEFAULT
+        self._ext[11] = 1.0 if self._DIRECT_HELD else 0.0
+        # direct Newton's scratch (kernels/direct.py), allocated when ``direct`` is first
+        # switched on (~0.8 MB per 64 x 16 film)
+        self._dw = _NO_DIRECT
+        self.direct = self._direct_default()
         self._sep = None        # the separable solver's arrays for this film (or None)
         self._separable = SEPARABLE_DEFAULT
         self._p_hold = np.empty(shape)
@@ -345,14 +356,16 @@ class FilmHistory:
     @property
     def direct(self):
         """True if two-phase solves go by direct Newton (kernels/direct.py; films with at
-        most DIRECT_MAX_N2 cells in the open direction, off by default: DIRECT_DEFAULT);
-        False: the line sweeps and multigrid. Set it before the first solve or after a
-        commit."""
+        most DIRECT_MAX_N2 cells in the open direction; off by default for journal films,
+        DIRECT_DEFAULT, on for two-phase thrust films); False: the line sweeps and
+        multigrid. Set it before the first solve or after a commit."""
         return self._mg[-3].shape[0] > 1
 
     @direct.setter
     def direct(self, on):
-        dw = self._dw if on else np.zeros((1, 1, 1, 1))
+        if on and self._dw.shape[0] == 1:
+            self._dw = np.zeros(DIRECT.workspace_shape(*self._p.shape))
+        dw = self._dw if on else _NO_DIRECT
         self._mg = self._mg[:-3] + (dw, self._p_prev, self._ext)
 
     @property
@@ -550,7 +563,8 @@ class FilmHistory:
         self._third = 0.0
         self._ext[1] = 0.0
         self._frozen = None
-        self._dw[...] = 0.0
+        if self._dw.shape[0] > 1:
+            self._dw[...] = 0.0
         self.release_start()
 
     def get_state(self):
@@ -565,7 +579,7 @@ class FilmHistory:
                 "operator": self._operator_state(),
                 "preconditioner": self._preconditioner_state(),
                 # the factors the last commit kept start the next solves (direct.py)
-                "direct_factors": self._dw[1].copy() if self._dw.shape[0] > 1 else None}
+                "direct_factors": self._dw[1].copy() if self.direct else None}
 
     def _preconditioner_state(self):
         """Copy of the separable solver's factored preconditioner (None if it has none):
@@ -599,9 +613,10 @@ class FilmHistory:
         self._n_commits = int(state.get("n_commits", 0))
         self._ext_key = None
         factors = state.get("direct_factors")
-        self._dw[...] = 0.0
-        if factors is not None and np.shape(factors) == self._dw.shape[1:]:
-            self._dw[1] = factors
+        if self._dw.shape[0] > 1:
+            self._dw[...] = 0.0
+            if factors is not None and np.shape(factors) == self._dw.shape[1:]:
+                self._dw[1] = factors
         op = state.get("operator")
         self.release_start()
         self._ext[1] = 0.0

@@ -354,6 +354,17 @@ class ThrustFilm(FilmHistory):
     _OUT_UPDATE, _OUT_RESIDUAL = K.OUT_UPDATE, K.OUT_RESIDUAL
     _OUT_FLOW_FIRST = K.OUT_FLOW_IN
     _KIND = "thrust film"
+    #: Two-phase thrust films go by direct Newton (kernels/direct.py), held starts included.
+    #: Their cavitated zones are small, so the chord steps on kept factors carry nearly
+    #: every solve: scripts/bench_thrust.py (2 x 160 x 14 nodes, transient) 2.1-2.2 ms ->
+    #: 0.6-0.7 ms per solve of both films (median; mean 0.77-0.84 ms, a factoring in ~9 %
+    #: of the solves); in the semi-floating-ring rotor of scripts/bench_bearings.py with
+    #: that thrust bearing, 552 -> 485 us per solve with the held starts left to the line
+    #: sweeps, 410-455 us with them by direct Newton, the same force calls.
+    _DIRECT_HELD = True
+
+    def _direct_default(self):
+        return self.model == C.Cavitation.TWO_PHASE
 
     def _grid_label(self):
         return f"{self.n_phi}x{self.n_r}"

@@ -9,11 +9,17 @@ fill in) and diagonal coupling blocks (the neighbours along i). One block elimin
 with the last block row as the border (the periodic closure) costs ~6 n2^3 per line.
 Newton then converges quadratically, except where cells cross the saturation kink of
 F(p), where the same limited update as the sweeps (reynolds._apply_update) applies.
-Opt-in per film (FilmHistory.direct; films._base.DIRECT_DEFAULT says why it is off).
-Measured on warm-started 24x6 solves along a whirl orbit (orbit step 0.1 / 0.03 rad),
-full Newton at every iteration: 3.6 / 2.3 iterations against 6.8 / 4.9 multigrid
+Per film (FilmHistory.direct): off by default for journal films (films._base.DIRECT_DEFAULT
+says why), on for two-phase thrust films (films.thrust.ThrustFilm._DIRECT_DEFAULT).
+Measured on warm-started 24x6 journal solves along a whirl orbit (orbit step 0.1 / 0.03
+rad), full Newton at every iteration: 3.6 / 2.3 iterations against 6.8 / 4.9 multigrid
 iterations, the same field to 2e-8 of its span; with the chord steps below 5.0 / 4.2
-(cheaper) iterations and 0.67 / 0.62 of the multigrid solve's time.
+(cheaper) iterations and 0.67 / 0.62 of the multigrid solve's time. On a 64x16 journal
+film (orbit step 0.1 rad) it is twice the multigrid's time: its cavitation fronts move
+cells across the kink and force factorings (~0.6 ms each). A thrust film's cavitated
+zones are small (the bench's 160 x 14 films: ~150 of 2240 cells): there the chord steps
+(37 us a step against 165 us a line-multigrid iteration) carry nearly every solve, and
+a factoring comes every ~11 solves.
 
 Matrix entries are those of reynolds._newton_row in both directions (kg/s per Pa):
 Poiseuille conductances plus the upwinded Couette couplings c dF of the neighbours the
@@ -24,8 +30,10 @@ slope) gets the sum of its couplings instead.
 from .._jit import jit
 from .reynolds import residual_field, pressure_span, _apply_update
 
-#: Films with at most this many cells in the open direction are solved by direct Newton.
-DIRECT_MAX_N2 = 8
+#: Films with at most this many cells in the open direction can be solved by direct
+#: Newton (a factoring costs ~6 n2^3 per line, a chord step ~6 n2^2; 16 takes the thrust
+#: bench's 14 radial nodes and the 64x16 journal grid).
+DIRECT_MAX_N2 = 16
 #: Newton iterations before a direct solve gives up (the caller then falls back to the
 #: iterative solver); warm solves take 2-5.
 DIRECT_MAX_ITER = 30
@@ -88,6 +96,20 @@ def _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd):
 
 
 @jit
+def _matvec_t(WT, t, y, n):
+    """y <- W t from the transpose WT of W (n x n): a sum of the contiguous rows of WT,
+    all n entries of y advancing together. As n dependent chains of additions (one
+    row of W at a time) the chord step was latency-bound."""
+    for a in range(n):
+        y[a] = 0.0
+    for b in range(n):
+        v = t[b]
+        row = WT[b]
+        for a in range(n):
+            y[a] += row[a] * v
+
+
+@jit
 def _invert(W, n):
     """W[:, :n] <- its inverse, in place (Gauss-Jordan without pivoting: the film
     matrices' pivots stay positive)."""
@@ -112,8 +134,9 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     - E_i x_N (N = n1 - 1, the border line); back substitution gives x_i = a_i + B_i x_N;
     block row N then yields x_N. dw[i] holds C_i, dw[n1 + i] E_i (later B_i), dw[2 n1]
     the border system's inverse, dw[2 n1 + 1 + i] the inverse of line i's eliminated
-    diagonal block (kept with C and B for _resolve). wv (8, n2) scratch; x doubles as y
-    and a.
+    diagonal block (kept with C and B for _resolve), every block transposed (its
+    [:, :n2] part: the products then run along contiguous rows, _matvec_t). wv (8, n2)
+    scratch; x doubles as y and a.
     """
     n1, n2 = r.shape
     N = n1 - 1
@@ -127,9 +150,9 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             dw[i, a, n2] = Ld[i, a]
             dw[n1 + i, a, n2] = Ud[i, a]
     for i in range(N):
-        C = dw[i]
-        E = dw[n1 + i]
-        # M = tridiag(S, D, N) - diag(L_i) C_(i-1), inverted
+        CT = dw[i]
+        ET = dw[n1 + i]
+        # M = tridiag(S, D, N) - diag(L_i) C_(i-1), inverted (W row-major here)
         for a in range(n2):
             for b in range(n2):
                 W[a, b] = 0.0
@@ -139,115 +162,127 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             if a < n2 - 1:
                 W[a, a + 1] = Nd[i, a]
         if i > 0:
-            Cp = dw[i - 1]
+            CpT = dw[i - 1]
             for a in range(n2):
                 la = Ld[i, a]
                 for b in range(n2):
-                    W[a, b] -= la * Cp[a, b]
+                    W[a, b] -= la * CpT[b, a]
         _invert(W, n2)
-        Mi = dw[2 * n1 + 1 + i]
+        MT = dw[2 * n1 + 1 + i]
         for a in range(n2):
             for b in range(n2):
-                Mi[a, b] = W[a, b]
+                MT[b, a] = W[a, b]
         # y_i = M^-1 (r_i - L_i y_(i-1))
         for a in range(n2):
             t[a] = r[i, a] - (Ld[i, a] * x[i - 1, a] if i > 0 else 0.0)
-        for a in range(n2):
-            s = 0.0
-            for b in range(n2):
-                s += W[a, b] * t[b]
-            x[i, a] = s
+        _matvec_t(MT, t, x[i], n2)
         # C_i = M^-1 diag(U_i), none on the line before the border (its U couples to x_N)
         last = i == N - 1
-        for a in range(n2):
-            for b in range(n2):
-                C[a, b] = 0.0 if last else W[a, b] * Ud[i, b]
-        # E_i = M^-1 (diag(L_0) at i = 0, else -diag(L_i) E_(i-1); + diag(U_i) before N)
         for b in range(n2):
-            if i == 0:
-                for a in range(n2):
-                    u[a] = 0.0
-                u[b] = Ld[0, b]
-            else:
-                Ep = dw[n1 + i - 1]
-                for a in range(n2):
-                    u[a] = -Ld[i, a] * Ep[a, b]
-            if last:
-                u[b] += Ud[i, b]
+            ub = 0.0 if last else Ud[i, b]
             for a in range(n2):
-                s = 0.0
+                CT[b, a] = MT[b, a] * ub
+        # E_i = M^-1 (diag(L_0) at i = 0, else -diag(L_i) E_(i-1); + diag(U_i) before N):
+        # row b of E_i^T sums the rows q of M^-T weighted by E_(i-1)^T[b, q] (-L_i[q])
+        for b in range(n2):
+            e = ET[b]
+            if i == 0:
+                lb = Ld[0, b]
+                for a in range(n2):
+                    e[a] = MT[b, a] * lb
+            else:
+                EpT = dw[n1 + i - 1]
+                for a in range(n2):
+                    e[a] = 0.0
                 for q in range(n2):
-                    s += W[a, q] * u[q]
-                E[a, b] = s
+                    w = -EpT[b, q] * Ld[i, q]
+                    m = MT[q]
+                    for a in range(n2):
+                        e[a] += w * m[a]
+            if last:
+                ub = Ud[i, b]
+                for a in range(n2):
+                    e[a] += MT[b, a] * ub
     # back substitution: a_i (into x), B_i (into E_i): B_(N-1) = -E_(N-1),
-    # B_i = -C_i B_(i+1) - E_i, a_i = y_i - C_i a_(i+1)
+    # B_i = -C_i B_(i+1) - E_i, i.e. B_i^T = -B_(i+1)^T C_i^T - E_i^T; a_i = y_i - C_i a_(i+1)
     EN = dw[n1 + N - 1]
     for a in range(n2):
         for b in range(n2):
             EN[a, b] = -EN[a, b]
     for i in range(N - 2, -1, -1):
-        C = dw[i]
-        E = dw[n1 + i]
-        Bn = dw[n1 + i + 1]
+        CT = dw[i]
+        ET = dw[n1 + i]
+        BnT = dw[n1 + i + 1]
         _back_a(i, dw, x, t)
-        for a in range(n2):
-            for b in range(n2):
-                s = -E[a, b]
-                for q in range(n2):
-                    s -= C[a, q] * Bn[q, b]
-                u[b] = s
-            for b in range(n2):
-                E[a, b] = u[b]
+        for b in range(n2):
+            e = ET[b]
+            for a in range(n2):
+                u[a] = -e[a]
+            for q in range(n2):
+                c = BnT[b, q]
+                m = CT[q]
+                for a in range(n2):
+                    u[a] -= c * m[a]
+            for a in range(n2):
+                e[a] = u[a]
     # border line: (D_N + diag(L_N) B_(N-1) + diag(U_N) B_0) x_N = r_N - L_N a_(N-1) - U_N a_0
-    B0 = dw[n1]
-    Bl = dw[n1 + N - 1]
+    B0T = dw[n1]
+    BlT = dw[n1 + N - 1]
     for a in range(n2):
         for b in range(n2):
-            W[a, b] = Ld[N, a] * Bl[a, b] + Ud[N, a] * B0[a, b]
+            W[a, b] = Ld[N, a] * BlT[b, a] + Ud[N, a] * B0T[b, a]
         W[a, a] += Dg[N, a]
         if a > 0:
             W[a, a - 1] += Sd[N, a]
         if a < n2 - 1:
             W[a, a + 1] += Nd[N, a]
     _invert(W, n2)
+    # kept transposed like the other blocks
+    for a in range(n2):
+        for b in range(a + 1, n2):
+            w = W[a, b]
+            W[a, b] = W[b, a]
+            W[b, a] = w
     _border(r, W, dw, x, wv)
     dw[3 * n1, 0, VALID] = 1.0
 
 
 @jit
 def _back_a(i, dw, x, t):
-    """x[i] <- a_i = y_i - C_i a_(i+1) (x[i] holds y_i, x[i + 1] a_(i+1); t scratch)."""
+    """x[i] <- a_i = y_i - C_i a_(i+1) (x[i] holds y_i, x[i + 1] a_(i+1); t scratch;
+    dw[i] holds C_i transposed)."""
     n2 = x.shape[1]
-    C = dw[i]
+    CT = dw[i]
     for a in range(n2):
-        s = x[i, a]
-        for q in range(n2):
-            s -= C[a, q] * x[i + 1, q]
-        t[a] = s
+        t[a] = x[i, a]
+    xn = x[i + 1]
+    for q in range(n2):
+        v = xn[q]
+        m = CT[q]
+        for a in range(n2):
+            t[a] -= m[a] * v
     for a in range(n2):
         x[i, a] = t[a]
 
 
 @jit
-def _border(r, W, dw, x, wv):
-    """x_N from the border line (W: its inverse), then x_i = a_i + B_i x_N."""
+def _border(r, WT, dw, x, wv):
+    """x_N from the border line (WT: its inverse, transposed), then x_i = a_i + B_i x_N."""
     n1, n2 = r.shape
     N = n1 - 1
     t = wv[0]
     for a in range(n2):
         t[a] = r[N, a] - dw[N, a, n2] * x[N - 1, a] - dw[n1 + N, a, n2] * x[0, a]
-    for a in range(n2):
-        s = 0.0
-        for b in range(n2):
-            s += W[a, b] * t[b]
-        x[N, a] = s
+    _matvec_t(WT, t, x[N], n2)
+    xN = x[N]
     for i in range(N):
-        B = dw[n1 + i]
-        for a in range(n2):
-            s = x[i, a]
-            for q in range(n2):
-                s += B[a, q] * x[N, q]
-            x[i, a] = s
+        BT = dw[n1 + i]
+        xi = x[i]
+        for q in range(n2):
+            v = xN[q]
+            m = BT[q]
+            for a in range(n2):
+                xi[a] += m[a] * v
 
 
 @jit
@@ -257,14 +292,9 @@ def _resolve(r, dw, x, wv):
     N = n1 - 1
     t = wv[0]
     for i in range(N):
-        Mi = dw[2 * n1 + 1 + i]
         for a in range(n2):
             t[a] = r[i, a] - (dw[i, a, n2] * x[i - 1, a] if i > 0 else 0.0)
-        for a in range(n2):
-            s = 0.0
-            for b in range(n2):
-                s += Mi[a, b] * t[b]
-            x[i, a] = s
+        _matvec_t(dw[2 * n1 + 1 + i], t, x[i], n2)
     for i in range(N - 2, -1, -1):
         _back_a(i, dw, x, t)
     _border(r, dw[2 * n1], dw, x, wv)

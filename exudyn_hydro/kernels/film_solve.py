@@ -272,12 +272,13 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
 
     m1 ... wm: multigrid level hierarchy (see multigrid.py and films._base); dw: the
     direct solver's scratch (direct.workspace_shape; (1, 1, 1, 1) for films it does not
-    serve, or when FilmHistory.direct is off, the default). Two-phase films with few
-    cells across and dw sized for them are solved by direct Newton (direct.py) first,
-    except held starts (ext[3] != 0: the Jacobian's difference columns and chained Newton
-    evaluations, which by direct Newton cost the run-ups more Newton work; see
-    films._base.DIRECT_DEFAULT); one that does not converge in DIRECT_MAX_ITER goes on to
-    the iterative solver, restarted from the accepted field.
+    serve, or when FilmHistory.direct is off, the journal films' default). Two-phase films
+    with few cells across and dw sized for them are solved by direct Newton (direct.py)
+    first -- held starts (ext[3] != 0: the Jacobian's difference columns and chained
+    Newton evaluations) only where ext[11] != 0 (the thrust films: by direct Newton they
+    cost a journal film's run-ups more Newton work, see films._base.DIRECT_DEFAULT); one
+    that does not converge in DIRECT_MAX_ITER goes on to the iterative solver, restarted
+    from the accepted field.
     sb, sc, sw, sv, sch: the separable conjugate-gradient solver's plan and scratch
     (separable.py; sb of shape (1, 1): the film is not served). Full-film solves of films it
     serves go by it first; one that does not converge in separable.MAX_ITER goes on to the
@@ -295,7 +296,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
     leaves the balance for later (ext[7] <- 2 if the separable CG converged, else 1;
     0 when the balance was formed here; FilmHistory.flows_on_demand). ext[8] > 0: the
     tolerance of this solve instead of prm[11] (reset to 0; ext[10] <- the tolerance
-    used); ext[9] += the iterations.
+    used); ext[9] += the iterations; ext[11] != 0: held starts go by direct Newton too.
     """
     n1, n2 = p.shape
     model = int(prm[7])
@@ -331,7 +332,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         omega = prm[9]
         total = 0.0
         first_attempt = 0
-        if dw.shape[1] == 3 * n1 + 1 and ext[3] == 0.0:
+        if dw.shape[1] == 3 * n1 + 1 and (ext[3] == 0.0 or ext[11] != 0.0):
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             own_slope_field(c1, c2, a_st, h, hdot, inv_dt, Li[3])
             lim = DIRECT_MAX_ITER if DIRECT_MAX_ITER < max_iter else max_iter
