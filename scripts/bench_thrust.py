@@ -159,8 +159,9 @@ def reference(case):
 
 def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None,
                 eager_flows=False):
-    """Median wall and CPU time (s) of a warm-started solve of both films, and the mean
-    iterations (both films).
+    """Median wall and CPU time (s) of a warm-started solve of both films, the mean
+    iterations (both films) and the mean wall time (s; the run-up's cost per solve, which
+    the slower solves that refactor or meet a new cavitation front weigh into).
 
     ``step`` (rad): transient, as in a run-up's time steps: the runner's tilt (the case's
     magnitude) precesses synchronously and the runner oscillates axially by a quarter of
@@ -208,7 +209,8 @@ def time_solves(n_phi, n_r, tol, repeat, radial="cells", case="bench", step=None
                 else:
                     timed(*kin, dt=dt)
             b.commit()
-    return statistics.median(times), float(np.mean(iters)), statistics.median(cpu)
+    return (statistics.median(times), float(np.mean(iters)), statistics.median(cpu),
+            statistics.fmean(times))
 
 
 def _err(v, ref):
@@ -292,7 +294,7 @@ def main():
     m_err = float(np.linalg.norm(v[1:] - ref[1:]) / np.linalg.norm(ref[1:]))
     import host_reference
     ref_before = host_reference.reference_us()
-    t, it, tcpu = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case,
+    t, it, tcpu, tmean = time_solves(n_phi, n_r, a.tol, a.repeat, radial, a.case,
                               None if a.steady else a.step, a.eager_flows)
     ref_after = host_reference.reference_us()
     nseg = bearing(n_phi, n_r, a.tol, radial, a.case).turbine.geometry.n_segments
@@ -300,7 +302,7 @@ def main():
         case=a.case, grid=f"2 x {nseg * n_phi} x {n_r} ({radial})", tol=a.tol,
         protocol=("steady" if a.steady else f"transient, {a.step} rad per step")
         + (", balance in every solve" if a.eager_flows else ", balance on demand"),
-        median_time_s=t, median_cpu_time_s=tcpu, mean_iterations=it, force_N=v[0],
+        median_time_s=t, median_cpu_time_s=tcpu, mean_time_s=tmean, mean_iterations=it, force_N=v[0],
         moment_Nm=v[1:].tolist(),
         reference=ref.tolist(), error_force=e[0], error_moment=e[1:].tolist(),
         moment_error_vs_extrapolated=m_err,
@@ -311,7 +313,8 @@ def main():
     print(f"double-acting thrust bearing ({a.case}), {CAVITATION}, grid {res['grid']}, "
           f"tol {a.tol:g}")
     print(f"  median time per warm-started solve (both films, {res['protocol']}): "
-          f"{t * 1e6:.0f} us (CPU {tcpu * 1e6:.0f} us), {it:.1f} iterations (both films)")
+          f"{t * 1e6:.0f} us (CPU {tcpu * 1e6:.0f} us; mean {tmean * 1e6:.0f} us), {it:.1f} "
+          f"iterations (both films)")
     print(f"  host reference (scripts/host_reference.py) before / after: min "
           f"{ref_before[0]:.1f} / {ref_after[0]:.1f} us, median {ref_before[1]:.1f} / "
           f"{ref_after[1]:.1f} us")

@@ -331,11 +331,10 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     it = 0
     while it < max_iter:
         it += 1
+        # R <- the residual; the Newton step solves J x = -R (the sign goes into the
+        # update below)
         residual_field(p, F, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, hdot,
                        F_old, inv_dt, fixed, R)
-        for i in range(n1):
-            for j in range(n2):
-                R[i, j] = -R[i, j]
         if chord:
             # the Jacobian of the last factored iterate still serves while the updates
             # shrink fast (CHORD_RATE): the solve costs a few per cent of a factoring
@@ -352,7 +351,8 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             for j in range(n2):
                 if fixed[i, j] < 0:
                     filled = F[i, j] >= 1.0
-                    d = _apply_update(p, F, dF, i, j, x[i, j], True, T, r0, alpha_b, p0, T0)
+                    d = _apply_update(p, F, dF, i, j, -x[i, j], True, T, r0, alpha_b, p0,
+                                      T0)
                     big = d if d > big else big
                     if (F[i, j] >= 1.0) != filled:
                         flips += 1

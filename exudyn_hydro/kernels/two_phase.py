@@ -33,6 +33,11 @@ def fraction_and_slope(p, T, r0, alpha_b, p0, T0):
         # one-sided slope at p = 0 keeps Newton moving out of a fully degassed cell
         a = (r0 + alpha_b) * p0 * T / T0
         return 0.0, 1.0 / a
+    # at or above the saturation pressure (alpha_B p >= a, multiplied out by T0): all gas
+    # dissolved -- tested first, without the two divisions, for the filled cells that
+    # most sweeps and updates visit
+    if alpha_b * p * T0 >= (r0 + alpha_b) * p0 * T:
+        return 1.0, 0.0
     a = (r0 + alpha_b) * p0 * T / T0
     d = a + (1.0 - alpha_b) * p
     F = p / d
