@@ -217,3 +217,37 @@ def test_direct_thrust_checkpoint_keeps_the_factors():
     oa = a.solve_kin(kin, 8e-6).copy()
     ob = b.solve_kin(kin, 8e-6).copy()
     assert np.array_equal(oa, ob)
+
+
+def _transient_iterations(f, n=40):
+    its = []
+    om = 15708.0
+    for k in range(n):
+        a = 0.126 * k
+        kin = f.kinematics(z=13e-6 * (1 + 0.05 * np.sin(a)), tilt_x=2e-5 * np.cos(a),
+                           tilt_y=2e-5 * np.sin(a), vz=0.05 * 13e-6 * om * np.cos(a),
+                           wx=-2e-5 * om * np.sin(a), wy=2e-5 * om * np.cos(a),
+                           omega_runner=om)
+        f.solve_kin(kin, 0.126 / om)
+        assert f.out[K_STATUS] == 1.0
+        its.append(f.out[9])
+        f.commit()
+    return np.array(its[8:])      # after the history has filled
+
+
+def test_two_phase_thrust_films_warm_start_cubic():
+    """Two-phase thrust films extrapolate their filled cells cubically by default (journal
+    films quadratically): along the transient the cubic start is nearer, and the solves
+    take fewer iterations than from the quadratic one (measured 3.47 against 4.06 per
+    solve)."""
+    f = _thrust_film()
+    assert f._default_order == 3
+    j = eh.JournalFilm(eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6),
+                       n_circ=24, n_axial=6)
+    assert j._default_order == 2
+    assert _thrust_film(cavitation="jfo")._default_order == 2
+    q = _thrust_film()
+    q.extrapolate = 2
+    cubic = _transient_iterations(f)
+    quadratic = _transient_iterations(q)
+    assert cubic.mean() < quadratic.mean() - 0.3

@@ -366,6 +366,16 @@ class ThrustFilm(FilmHistory):
     def _direct_default(self):
         return self.model == C.Cavitation.TWO_PHASE
 
+    @property
+    def _default_order(self):
+        """Cubic for two-phase thrust films too (the journals' two-phase default is
+        quadratic): their cavitated zones are small, and the cubic in the filled cells
+        (linear in the others, as ever) starts bench_thrust's transient solves 4.9e-5 of
+        the span off instead of 2.1e-4 (median), 3.73 instead of 4.06 iterations."""
+        if self.model == C.Cavitation.TWO_PHASE:
+            return 3
+        return super()._default_order
+
     def _grid_label(self):
         return f"{self.n_phi}x{self.n_r}"
 
