@@ -28,7 +28,7 @@ identity rows. A row whose diagonal would not be positive (a closing gap's stora
 slope) gets the sum of its couplings instead.
 """
 from .._jit import jit
-from .reynolds import residual_field, pressure_span, _apply_update
+from .reynolds import residual_field, span_of, _apply_update
 
 #: Films with at most this many cells in the open direction can be solved by direct
 #: Newton (a factoring costs ~6 n2^3 per line, a chord step ~6 n2^2; 16 takes the thrust
@@ -347,6 +347,10 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
             src = work
         big = 0.0
         flips = 0
+        # the updated field's span (reynolds.pressure_span) is taken in the same pass
+        lo = p[0, 0]
+        hi = lo
+        total = 0.0
         for i in range(n1):
             for j in range(n2):
                 if fixed[i, j] < 0:
@@ -356,7 +360,11 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
                     big = d if d > big else big
                     if (F[i, j] >= 1.0) != filled:
                         flips += 1
-        rel = big / pressure_span(p, 1.0)
+                v = p[i, j]
+                total += v
+                lo = v if v < lo else lo
+                hi = v if v > hi else hi
+        rel = big / span_of(lo, hi, total, 1.0)
         if not rel == rel:
             break
         # a chord step ends the solve only if it contracted (then the error left is below

@@ -618,6 +618,13 @@ def pressure_span(p, floor):
                 lo = v
             if v > hi:
                 hi = v
+    return span_of(lo, hi, total, floor)
+
+
+@jit
+def span_of(lo, hi, total, floor):
+    """pressure_span from a field's smallest and largest value and its sum (Pa), for
+    loops that pass over the field anyway (direct.solve_direct's update)."""
     s = hi - lo
     if not abs(total) < 1e300:
         return math.nan
