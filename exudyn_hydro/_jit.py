@@ -3,6 +3,7 @@
 Set the environment variable ``NUMBA_DISABLE_JIT=1`` to run all kernels as plain Python
 (debugging, coverage); nothing else in the package needs to change.
 """
+import numba
 from numba import njit
 
 #: Options shared by every kernel: cached to disk so that a second process does not
@@ -20,3 +21,22 @@ JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True, _nrt=False, error_mod
 def jit(fn):
     """Compile ``fn`` with the package's numba options."""
     return njit(**JIT_OPTIONS)(fn)
+
+
+def jit_slp(*signatures):
+    """Compile ``fn`` now, for ``signatures`` only, with LLVM's SLP vectoriser on.
+
+    numba turns the SLP vectoriser off for all code since it miscompiled some (numba
+    #8705, #8852); this switches it on for the few straight-line kernels that are written
+    for it (direct._gemv16: sixteen named sums over a matrix row, 3.4x faster with it) and
+    leaves every other compilation as numba's default. Tests compare these kernels with
+    the order of their sums computed in plain Python, bit for bit.
+    """
+    def deco(fn):
+        old = numba.config.SLP_VECTORIZE
+        numba.config.SLP_VECTORIZE = 1
+        try:
+            return njit(list(signatures), **JIT_OPTIONS)(fn)
+        finally:
+            numba.config.SLP_VECTORIZE = old
+    return deco

@@ -31,7 +31,8 @@ def _periodic_block_matrix(Ld, Ud, Dg, Sd, Nd):
     return J
 
 
-@pytest.mark.parametrize("n1,n2", [(3, 1), (3, 2), (5, 3), (24, 6), (16, 8)])
+@pytest.mark.parametrize("n1,n2", [(3, 1), (3, 2), (5, 3), (4, 4), (24, 6), (16, 8),
+                                   (7, 14), (6, 15), (5, 16)])
 def test_block_elimination_solves_the_periodic_system(n1, n2):
     rng = np.random.default_rng(n1 * 10 + n2)
     Ld, Ud, Sd, Nd = (-rng.random((n1, n2)) for _ in range(4))
@@ -54,6 +55,31 @@ def test_block_elimination_solves_the_periodic_system(n1, n2):
     assert np.abs(x2 - xe2).max() < 1e-12 * np.abs(xe2).max()
 
 
+@pytest.mark.parametrize("n", [D.GEMV16_MIN_N2, 7, 14, 15, 16])
+def test_block_products_sum_in_row_order_bit_for_bit(n):
+    """The 16-wide products (compiled with the SLP vectoriser, which numba keeps off for
+    its miscompilations) against the same sums in plain Python, exactly; what lies past
+    a row's n entries (here NaN) must not reach the result."""
+    rng = np.random.default_rng(n)
+    WT = np.full((n, max(n + 2, 16)), np.nan)
+    WT[:, :n] = rng.standard_normal((n, n))
+    WT[:, n + 1] = rng.standard_normal(n)      # the row scales of _gemv16_scaled
+    t = rng.standard_normal(n)
+    for kernel, scaled in ((D._gemv16, False), (D._gemv16_scaled, True)):
+        for s in (1.0, -1.0):
+            y0 = rng.standard_normal(n)
+            y = y0.copy()
+            kernel(WT, t, y, n, s)
+            ref = [float(v) for v in y0]
+            for b in range(n):
+                v = s * float(t[b])
+                c = float(WT[b, n + 1])
+                for a in range(n):
+                    m = float(WT[b, a])
+                    ref[a] += ((m * c) if scaled else m) * v
+            assert y.tolist() == ref, (kernel.__name__, s)
+
+
 def test_direct_newton_is_opt_in_and_only_for_narrow_films():
     geo = eh.JournalGeometry(radius=0.01, length=0.01, clearance=15e-6)
     f = eh.JournalFilm(geo, n_circ=24, n_axial=6)
@@ -67,7 +93,7 @@ def test_direct_newton_is_opt_in_and_only_for_narrow_films():
 
 def test_workspace_only_for_narrow_films():
     assert D.workspace_shape(64, D.DIRECT_MAX_N2 + 2) == (1, 1, 1, 1)
-    assert D.workspace_shape(24, D.DIRECT_MAX_N2)[:2] == (2, 3 * 24 + 1)
+    assert D.workspace_shape(24, D.DIRECT_MAX_N2)[:2] == (2, 2 * 24 + 1)
 
 
 def _film(n_circ=24, n_axial=6, tol=1e-7):

@@ -27,7 +27,7 @@ flow comes from, and the cell's own slope dF K on the diagonal; supply cells are
 identity rows. A row whose diagonal would not be positive (a closing gap's storage
 slope) gets the sum of its couplings instead.
 """
-from .._jit import jit
+from .._jit import jit, jit_slp
 from .reynolds import residual_field, span_of, _apply_update
 
 #: Films with at most this many cells in the open direction can be solved by direct
@@ -42,18 +42,30 @@ DIRECT_MAX_ITER = 30
 #: kink in it; else it factors its own Jacobian. A solve starts with chord steps on the
 #: factors kept at the film's last commit (none before the first: workspace zero).
 CHORD_RATE = 0.1
-#: Bookkeeping cells in the last block of each half of the workspace, [3 n1, 0, k]:
+#: Bookkeeping cells in the last block of each half of the workspace, [2 n1, 0, k]:
 #: the factors are valid; factored since the last commit (working half); the 1/dt (1/s)
 #: of that factoring.
 VALID, FACTORED, INV_DT = 0, 1, 2
+#: The block products run through _gemv16 (which reads 16 entries of every row, those
+#: past a row's end from the next row or block) for films with at least this many cells
+#: across, where those reads stay inside the workspace half.
+GEMV16_MIN_N2 = 4
 
 
 def workspace_shape(n1, n2):
     """Shape of the direct solver's scratch for an (n1, n2) film ((1, 1, 1, 1): none):
-    [0] the factors of the solve in progress, [1] those the last commit kept."""
+    [0] the factors of the solve in progress, [1] those the last commit kept; each half
+    holds 2 n1 + 1 blocks (n2, n2 + 2), see _solve_blocks."""
     if n2 > DIRECT_MAX_N2 or n1 < 3:
         return (1, 1, 1, 1)
-    return (2, 3 * n1 + 1, n2, n2 + 1)
+    return (2, 2 * n1 + 1, n2, n2 + 2)
+
+
+@jit
+def workspace_fits(dw, n1):
+    """True if dw (one of the film's scratch arrays) is a direct workspace of
+    workspace_shape for a film of n1 lines (else the film is not solved directly)."""
+    return dw.shape[1] == 2 * n1 + 1
 
 
 @jit
@@ -102,11 +114,165 @@ def _matvec_t(WT, t, y, n):
     row of W at a time) the chord step was latency-bound."""
     for a in range(n):
         y[a] = 0.0
+    if GEMV16_MIN_N2 <= n <= 16:
+        _gemv16(WT, t, y, n, 1.0)
+        return
     for b in range(n):
         v = t[b]
         row = WT[b]
         for a in range(n):
             y[a] += row[a] * v
+
+
+@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64)")
+def _gemv16(WT, t, y, n, s):
+    """y <- y + s W t for n <= 16, from the transpose WT of W (rows of at least 16
+    entries; those past n are read and dropped); s = +-1 (exact: the sum is that of
+    y[a] += row[a] * (s t[b]) row by row). Sixteen named sums, which the SLP vectoriser
+    turns into four 4-wide ones (6.5 against 12.7 us for 160 products of 14 x 14): a
+    loop over y's entries would go through memory at every row of WT."""
+    y0 = y[0] if n > 0 else 0.0
+    y1 = y[1] if n > 1 else 0.0
+    y2 = y[2] if n > 2 else 0.0
+    y3 = y[3] if n > 3 else 0.0
+    y4 = y[4] if n > 4 else 0.0
+    y5 = y[5] if n > 5 else 0.0
+    y6 = y[6] if n > 6 else 0.0
+    y7 = y[7] if n > 7 else 0.0
+    y8 = y[8] if n > 8 else 0.0
+    y9 = y[9] if n > 9 else 0.0
+    y10 = y[10] if n > 10 else 0.0
+    y11 = y[11] if n > 11 else 0.0
+    y12 = y[12] if n > 12 else 0.0
+    y13 = y[13] if n > 13 else 0.0
+    y14 = y[14] if n > 14 else 0.0
+    y15 = y[15] if n > 15 else 0.0
+    for b in range(n):
+        v = s * t[b]
+        row = WT[b]
+        y0 += row[0] * v
+        y1 += row[1] * v
+        y2 += row[2] * v
+        y3 += row[3] * v
+        y4 += row[4] * v
+        y5 += row[5] * v
+        y6 += row[6] * v
+        y7 += row[7] * v
+        y8 += row[8] * v
+        y9 += row[9] * v
+        y10 += row[10] * v
+        y11 += row[11] * v
+        y12 += row[12] * v
+        y13 += row[13] * v
+        y14 += row[14] * v
+        y15 += row[15] * v
+    if n > 0:
+        y[0] = y0
+    if n > 1:
+        y[1] = y1
+    if n > 2:
+        y[2] = y2
+    if n > 3:
+        y[3] = y3
+    if n > 4:
+        y[4] = y4
+    if n > 5:
+        y[5] = y5
+    if n > 6:
+        y[6] = y6
+    if n > 7:
+        y[7] = y7
+    if n > 8:
+        y[8] = y8
+    if n > 9:
+        y[9] = y9
+    if n > 10:
+        y[10] = y10
+    if n > 11:
+        y[11] = y11
+    if n > 12:
+        y[12] = y12
+    if n > 13:
+        y[13] = y13
+    if n > 14:
+        y[14] = y14
+    if n > 15:
+        y[15] = y15
+
+
+@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64)")
+def _gemv16_scaled(WT, t, y, n, s):
+    """y <- y + s W diag(c) t with c[b] = WT[b, n + 1] (the line's couplings U kept
+    beside its inverse block, see _solve_blocks), otherwise as _gemv16; the products
+    (W[a, b] c[b]) t[b] are rounded as those of a stored W diag(c)."""
+    y0 = y[0] if n > 0 else 0.0
+    y1 = y[1] if n > 1 else 0.0
+    y2 = y[2] if n > 2 else 0.0
+    y3 = y[3] if n > 3 else 0.0
+    y4 = y[4] if n > 4 else 0.0
+    y5 = y[5] if n > 5 else 0.0
+    y6 = y[6] if n > 6 else 0.0
+    y7 = y[7] if n > 7 else 0.0
+    y8 = y[8] if n > 8 else 0.0
+    y9 = y[9] if n > 9 else 0.0
+    y10 = y[10] if n > 10 else 0.0
+    y11 = y[11] if n > 11 else 0.0
+    y12 = y[12] if n > 12 else 0.0
+    y13 = y[13] if n > 13 else 0.0
+    y14 = y[14] if n > 14 else 0.0
+    y15 = y[15] if n > 15 else 0.0
+    for b in range(n):
+        v = s * t[b]
+        row = WT[b]
+        c = row[n + 1]
+        y0 += (row[0] * c) * v
+        y1 += (row[1] * c) * v
+        y2 += (row[2] * c) * v
+        y3 += (row[3] * c) * v
+        y4 += (row[4] * c) * v
+        y5 += (row[5] * c) * v
+        y6 += (row[6] * c) * v
+        y7 += (row[7] * c) * v
+        y8 += (row[8] * c) * v
+        y9 += (row[9] * c) * v
+        y10 += (row[10] * c) * v
+        y11 += (row[11] * c) * v
+        y12 += (row[12] * c) * v
+        y13 += (row[13] * c) * v
+        y14 += (row[14] * c) * v
+        y15 += (row[15] * c) * v
+    if n > 0:
+        y[0] = y0
+    if n > 1:
+        y[1] = y1
+    if n > 2:
+        y[2] = y2
+    if n > 3:
+        y[3] = y3
+    if n > 4:
+        y[4] = y4
+    if n > 5:
+        y[5] = y5
+    if n > 6:
+        y[6] = y6
+    if n > 7:
+        y[7] = y7
+    if n > 8:
+        y[8] = y8
+    if n > 9:
+        y[9] = y9
+    if n > 10:
+        y[10] = y10
+    if n > 11:
+        y[11] = y11
+    if n > 12:
+        y[12] = y12
+    if n > 13:
+        y[13] = y13
+    if n > 14:
+        y[14] = y14
+    if n > 15:
+        y[15] = y15
 
 
 @jit
@@ -131,27 +297,29 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     """x <- J^-1 r for the periodic block-tridiagonal J of _assemble (r, x: (n1, n2)).
 
     Block rows i = 0 .. n1 - 2 are eliminated in order with x_i = y_i - C_i x_(i+1)
-    - E_i x_N (N = n1 - 1, the border line); back substitution gives x_i = a_i + B_i x_N;
-    block row N then yields x_N. dw[i] holds C_i, dw[n1 + i] E_i (later B_i), dw[2 n1]
-    the border system's inverse, dw[2 n1 + 1 + i] the inverse of line i's eliminated
-    diagonal block (kept with C and B for _resolve), every block transposed (its
-    [:, :n2] part: the products then run along contiguous rows, _matvec_t). wv (8, n2)
-    scratch; x doubles as y and a.
+    - E_i x_N (N = n1 - 1, the border line), C_i = M_i^-1 diag(U_i) with M_i line i's
+    eliminated diagonal block; back substitution gives x_i = a_i + B_i x_N; block row
+    N then yields x_N. Blocks of dw (all transposed in their [:, :n2] part: the
+    products then run along contiguous rows, _matvec_t): dw[i] E_i, later B_i (i < N);
+    dw[N] the border system's inverse; dw[n1 + i] M_i^-1 (i < N) with line i's couplings
+    L_i, U_i in its columns n2, n2 + 1 (i <= N); dw[2 n1] the bookkeeping. C_i is not
+    stored: a chord step (_resolve) forms C_i v as M_i^-1 (U_i v), which reads a third
+    less memory (the factors outgrow the L2 cache: the chord steps are bound by their
+    reads). wv (8, n2) scratch; x doubles as y and a.
     """
     n1, n2 = r.shape
     N = n1 - 1
-    W = dw[2 * n1]
+    W = dw[N]
     t = wv[0]
     u = wv[1]
-    # the couplings along i go with the factors (column n2 of the C and E blocks): the
-    # chord steps (_resolve) need them, and a checkpoint then holds everything
     for i in range(n1):
+        MT = dw[n1 + i]
         for a in range(n2):
-            dw[i, a, n2] = Ld[i, a]
-            dw[n1 + i, a, n2] = Ud[i, a]
+            MT[a, n2] = Ld[i, a]
+            MT[a, n2 + 1] = Ud[i, a]
     for i in range(N):
-        CT = dw[i]
-        ET = dw[n1 + i]
+        ET = dw[i]
+        MT = dw[n1 + i]
         # M = tridiag(S, D, N) - diag(L_i) C_(i-1), inverted (W row-major here)
         for a in range(n2):
             for b in range(n2):
@@ -162,13 +330,12 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             if a < n2 - 1:
                 W[a, a + 1] = Nd[i, a]
         if i > 0:
-            CpT = dw[i - 1]
+            MpT = dw[n1 + i - 1]
             for a in range(n2):
                 la = Ld[i, a]
                 for b in range(n2):
-                    W[a, b] -= la * CpT[b, a]
+                    W[a, b] -= la * (MpT[b, a] * Ud[i - 1, b])
         _invert(W, n2)
-        MT = dw[2 * n1 + 1 + i]
         for a in range(n2):
             for b in range(n2):
                 MT[b, a] = W[a, b]
@@ -176,14 +343,9 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
         for a in range(n2):
             t[a] = r[i, a] - (Ld[i, a] * x[i - 1, a] if i > 0 else 0.0)
         _matvec_t(MT, t, x[i], n2)
-        # C_i = M^-1 diag(U_i), none on the line before the border (its U couples to x_N)
-        last = i == N - 1
-        for b in range(n2):
-            ub = 0.0 if last else Ud[i, b]
-            for a in range(n2):
-                CT[b, a] = MT[b, a] * ub
         # E_i = M^-1 (diag(L_0) at i = 0, else -diag(L_i) E_(i-1); + diag(U_i) before N):
         # row b of E_i^T sums the rows q of M^-T weighted by E_(i-1)^T[b, q] (-L_i[q])
+        last = i == N - 1
         for b in range(n2):
             e = ET[b]
             if i == 0:
@@ -191,7 +353,7 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
                 for a in range(n2):
                     e[a] = MT[b, a] * lb
             else:
-                EpT = dw[n1 + i - 1]
+                EpT = dw[i - 1]
                 for a in range(n2):
                     e[a] = 0.0
                 for q in range(n2):
@@ -205,14 +367,14 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
                     e[a] += MT[b, a] * ub
     # back substitution: a_i (into x), B_i (into E_i): B_(N-1) = -E_(N-1),
     # B_i = -C_i B_(i+1) - E_i, i.e. B_i^T = -B_(i+1)^T C_i^T - E_i^T; a_i = y_i - C_i a_(i+1)
-    EN = dw[n1 + N - 1]
+    EN = dw[N - 1]
     for a in range(n2):
         for b in range(n2):
             EN[a, b] = -EN[a, b]
     for i in range(N - 2, -1, -1):
-        CT = dw[i]
-        ET = dw[n1 + i]
-        BnT = dw[n1 + i + 1]
+        ET = dw[i]
+        BnT = dw[i + 1]
+        MT = dw[n1 + i]
         _back_a(i, dw, x, t)
         for b in range(n2):
             e = ET[b]
@@ -220,14 +382,15 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
                 u[a] = -e[a]
             for q in range(n2):
                 c = BnT[b, q]
-                m = CT[q]
+                m = MT[q]
+                uq = Ud[i, q]
                 for a in range(n2):
-                    u[a] -= c * m[a]
+                    u[a] -= c * (m[a] * uq)
             for a in range(n2):
                 e[a] = u[a]
     # border line: (D_N + diag(L_N) B_(N-1) + diag(U_N) B_0) x_N = r_N - L_N a_(N-1) - U_N a_0
-    B0T = dw[n1]
-    BlT = dw[n1 + N - 1]
+    B0T = dw[0]
+    BlT = dw[N - 1]
     for a in range(n2):
         for b in range(n2):
             W[a, b] = Ld[N, a] * BlT[b, a] + Ud[N, a] * B0T[b, a]
@@ -243,41 +406,50 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             w = W[a, b]
             W[a, b] = W[b, a]
             W[b, a] = w
-    _border(r, W, dw, x, wv)
-    dw[3 * n1, 0, VALID] = 1.0
+    _border(r, dw, x, wv)
+    dw[2 * n1, 0, VALID] = 1.0
 
 
 @jit
 def _back_a(i, dw, x, t):
-    """x[i] <- a_i = y_i - C_i a_(i+1) (x[i] holds y_i, x[i + 1] a_(i+1); t scratch;
-    dw[i] holds C_i transposed)."""
-    n2 = x.shape[1]
-    CT = dw[i]
+    """x[i] <- a_i = y_i - C_i a_(i+1) = y_i - M_i^-1 (U_i a_(i+1)) (x[i] holds y_i,
+    x[i + 1] a_(i+1); t scratch; layout of dw as in _solve_blocks)."""
+    n1, n2 = x.shape
+    MT = dw[n1 + i]
+    if GEMV16_MIN_N2 <= n2 <= 16:
+        _gemv16_scaled(MT, x[i + 1], x[i], n2, -1.0)
+        return
     for a in range(n2):
         t[a] = x[i, a]
     xn = x[i + 1]
     for q in range(n2):
         v = xn[q]
-        m = CT[q]
+        m = MT[q]
+        uq = m[n2 + 1]
         for a in range(n2):
-            t[a] -= m[a] * v
+            t[a] -= (m[a] * uq) * v
     for a in range(n2):
         x[i, a] = t[a]
 
 
 @jit
-def _border(r, WT, dw, x, wv):
-    """x_N from the border line (WT: its inverse, transposed), then x_i = a_i + B_i x_N."""
+def _border(r, dw, x, wv):
+    """x_N from the border line (dw[N]: its inverse, transposed), then x_i = a_i + B_i x_N."""
     n1, n2 = r.shape
     N = n1 - 1
     t = wv[0]
+    cN = dw[n1 + N]
     for a in range(n2):
-        t[a] = r[N, a] - dw[N, a, n2] * x[N - 1, a] - dw[n1 + N, a, n2] * x[0, a]
-    _matvec_t(WT, t, x[N], n2)
+        t[a] = r[N, a] - cN[a, n2] * x[N - 1, a] - cN[a, n2 + 1] * x[0, a]
+    _matvec_t(dw[N], t, x[N], n2)
     xN = x[N]
+    fast = GEMV16_MIN_N2 <= n2 <= 16
     for i in range(N):
-        BT = dw[n1 + i]
+        BT = dw[i]
         xi = x[i]
+        if fast:
+            _gemv16(BT, xN, xi, n2, 1.0)
+            continue
         for q in range(n2):
             v = xN[q]
             m = BT[q]
@@ -292,12 +464,13 @@ def _resolve(r, dw, x, wv):
     N = n1 - 1
     t = wv[0]
     for i in range(N):
+        MT = dw[n1 + i]
         for a in range(n2):
-            t[a] = r[i, a] - (dw[i, a, n2] * x[i - 1, a] if i > 0 else 0.0)
-        _matvec_t(dw[2 * n1 + 1 + i], t, x[i], n2)
+            t[a] = r[i, a] - (MT[a, n2] * x[i - 1, a] if i > 0 else 0.0)
+        _matvec_t(MT, t, x[i], n2)
     for i in range(N - 2, -1, -1):
         _back_a(i, dw, x, t)
-    _border(r, dw[2 * n1], dw, x, wv)
+    _border(r, dw, x, wv)
 
 
 @jit
@@ -327,7 +500,7 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
     work = dw[0]
     src = dw[1]
     # the factors kept at the last commit (a nearby state) start the solve
-    chord = src[3 * n1, 0, VALID] == 1.0
+    chord = src[2 * n1, 0, VALID] == 1.0
     it = 0
     while it < max_iter:
         it += 1
@@ -342,8 +515,8 @@ def solve_direct(p, F, dF, g1, c1, g2, c2, pb_lo, pb_hi, Fb_lo, Fb_hi, a_st, h, 
         else:
             _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd)
             _solve_blocks(R, Ld, Ud, Dg, Sd, Nd, work, x, w2)
-            work[3 * n1, 0, FACTORED] = 1.0
-            work[3 * n1, 0, INV_DT] = inv_dt
+            work[2 * n1, 0, FACTORED] = 1.0
+            work[2 * n1, 0, INV_DT] = inv_dt
             src = work
         big = 0.0
         flips = 0

@@ -20,7 +20,7 @@ from .reynolds import (sweep_lines, factor_lines, sweep_linear, linear_source, r
 from .complementarity import solve_complementarity
 from .two_phase import saturation_pressure
 from .multigrid import build_coarse, apply_coarse, OVER
-from .direct import solve_direct, DIRECT_MAX_ITER
+from .direct import solve_direct, workspace_fits, DIRECT_MAX_ITER
 from . import separable as SEP
 
 #: Iterations after which a two-phase solve that has not converged is restarted with half
@@ -332,7 +332,7 @@ def solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb
         omega = prm[9]
         total = 0.0
         first_attempt = 0
-        if dw.shape[1] == 3 * n1 + 1 and (ext[3] == 0.0 or ext[11] != 0.0):
+        if workspace_fits(dw, n1) and (ext[3] == 0.0 or ext[11] != 0.0):
             update_fraction_field(p, T, F, dF, prm[3], prm[4], prm[5], prm[6])
             own_slope_field(c1, c2, a_st, h, hdot, inv_dt, Li[3])
             lim = DIRECT_MAX_ITER if DIRECT_MAX_ITER < max_iter else max_iter
