@@ -78,6 +78,11 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
                     m = float(WT[b, a])
                     ref[a] += ((m * c) if scaled else m) * v
             assert y.tolist() == ref, (kernel.__name__, s)
+    a, b = rng.standard_normal(16), rng.standard_normal(16)
+    f = float(rng.standard_normal())
+    ref = [float(u) - f * float(v) for u, v in zip(a, b)]
+    D._row_axpy16(a, b, f)
+    assert a.tolist() == ref
 
 
 def test_direct_newton_is_opt_in_and_only_for_narrow_films():

@@ -275,21 +275,68 @@ def _gemv16_scaled(WT, t, y, n, s):
         y[15] = y15
 
 
+@jit_slp("void(float64[::1], float64[::1], float64)")
+def _row_axpy16(a, b, f):
+    """a[:16] <- a[:16] - f b[:16] (rows of at least 16 entries, all written; _invert's
+    row operations, vectorised as _gemv16)."""
+    y0 = a[0] - f * b[0]
+    y1 = a[1] - f * b[1]
+    y2 = a[2] - f * b[2]
+    y3 = a[3] - f * b[3]
+    y4 = a[4] - f * b[4]
+    y5 = a[5] - f * b[5]
+    y6 = a[6] - f * b[6]
+    y7 = a[7] - f * b[7]
+    y8 = a[8] - f * b[8]
+    y9 = a[9] - f * b[9]
+    y10 = a[10] - f * b[10]
+    y11 = a[11] - f * b[11]
+    y12 = a[12] - f * b[12]
+    y13 = a[13] - f * b[13]
+    y14 = a[14] - f * b[14]
+    y15 = a[15] - f * b[15]
+    a[0] = y0
+    a[1] = y1
+    a[2] = y2
+    a[3] = y3
+    a[4] = y4
+    a[5] = y5
+    a[6] = y6
+    a[7] = y7
+    a[8] = y8
+    a[9] = y9
+    a[10] = y10
+    a[11] = y11
+    a[12] = y12
+    a[13] = y13
+    a[14] = y14
+    a[15] = y15
+
+
 @jit
 def _invert(W, n):
     """W[:, :n] <- its inverse, in place (Gauss-Jordan without pivoting: the film
-    matrices' pivots stay positive)."""
+    matrices' pivots stay positive). For n = 14 (rows of 16 entries in the workspace's
+    blocks of n + 2) the row operations go through _row_axpy16, which also writes (and
+    leaves meaningless) columns 14 and 15: 2.25 against 2.93 us per inversion; from
+    n = 15 the loop vectoriser takes the loop (2.07 / 1.98 us at n = 15 / 16, against
+    2.25 / 2.33 us by _row_axpy16), below 14 the loop is short."""
+    wide = W.shape[1] >= 16 and n == 14
     for k in range(n):
         inv = 1.0 / W[k, k]
         W[k, k] = 1.0
         for c in range(n):
             W[k, c] *= inv
+        rk = W[k]
         for r in range(n):
             if r != k:
                 f = W[r, k]
                 W[r, k] = 0.0
-                for c in range(n):
-                    W[r, c] -= f * W[k, c]
+                if wide:
+                    _row_axpy16(W[r], rk, f)
+                else:
+                    for c in range(n):
+                        W[r, c] -= f * W[k, c]
 
 
 @jit
@@ -312,6 +359,7 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     W = dw[N]
     t = wv[0]
     u = wv[1]
+    fast = GEMV16_MIN_N2 <= n2 <= 16
     for i in range(n1):
         MT = dw[n1 + i]
         for a in range(n2):
@@ -356,11 +404,16 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
                 EpT = dw[i - 1]
                 for a in range(n2):
                     e[a] = 0.0
-                for q in range(n2):
-                    w = -EpT[b, q] * Ld[i, q]
-                    m = MT[q]
-                    for a in range(n2):
-                        e[a] += w * m[a]
+                if fast:
+                    for q in range(n2):
+                        t[q] = -EpT[b, q] * Ld[i, q]
+                    _gemv16(MT, t, e, n2, 1.0)
+                else:
+                    for q in range(n2):
+                        w = -EpT[b, q] * Ld[i, q]
+                        m = MT[q]
+                        for a in range(n2):
+                            e[a] += w * m[a]
             if last:
                 ub = Ud[i, b]
                 for a in range(n2):
@@ -380,12 +433,16 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             e = ET[b]
             for a in range(n2):
                 u[a] = -e[a]
-            for q in range(n2):
-                c = BnT[b, q]
-                m = MT[q]
-                uq = Ud[i, q]
-                for a in range(n2):
-                    u[a] -= c * (m[a] * uq)
+            if fast:
+                # the scales of _gemv16_scaled are U_i, kept in column n2 + 1 of M_i^-1
+                _gemv16_scaled(MT, BnT[b], u, n2, -1.0)
+            else:
+                for q in range(n2):
+                    c = BnT[b, q]
+                    m = MT[q]
+                    uq = Ud[i, q]
+                    for a in range(n2):
+                        u[a] -= c * (m[a] * uq)
             for a in range(n2):
                 e[a] = u[a]
     # border line: (D_N + diag(L_N) B_(N-1) + diag(U_N) B_0) x_N = r_N - L_N a_(N-1) - U_N a_0
