@@ -16,9 +16,9 @@ rad), full Newton at every iteration: 3.6 / 2.3 iterations against 6.8 / 4.9 mul
 iterations, the same field to 2e-8 of its span; with the chord steps below 5.0 / 4.2
 (cheaper) iterations and 0.67 / 0.62 of the multigrid solve's time. On a 64x16 journal
 film (orbit step 0.1 rad) it is twice the multigrid's time: its cavitation fronts move
-cells across the kink and force factorings (~0.6 ms each). A thrust film's cavitated
+cells across the kink and force factorings (~0.25 ms each, session 20). A thrust film's cavitated
 zones are small (the bench's 160 x 14 films: ~150 of 2240 cells): there the chord steps
-(37 us a step against 165 us a line-multigrid iteration) carry nearly every solve, and
+(26-28 us a step against 165 us a line-multigrid iteration) carry nearly every solve, and
 a factoring comes every ~11 solves.
 
 Matrix entries are those of reynolds._newton_row in both directions (kg/s per Pa):
