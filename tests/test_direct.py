@@ -63,13 +63,13 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
     rng = np.random.default_rng(n)
     WT = np.full((n, max(n + 2, 16)), np.nan)
     WT[:, :n] = rng.standard_normal((n, n))
-    WT[:, n + 1] = rng.standard_normal(n)      # the row scales of _gemv16_scaled
+    WT[:, n + 1] = rng.standard_normal(n)      # the row scales (scaled=True)
     t = rng.standard_normal(n)
-    for kernel, scaled in ((D._gemv16, False), (D._gemv16_scaled, True)):
+    for scaled in (False, True):
         for s in (1.0, -1.0):
             y0 = rng.standard_normal(n)
             y = y0.copy()
-            kernel(WT, t, y, n, s)
+            D._gemv16(WT, t, y, n, s, scaled)
             ref = [float(v) for v in y0]
             for b in range(n):
                 v = s * float(t[b])
@@ -77,7 +77,7 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
                 for a in range(n):
                     m = float(WT[b, a])
                     ref[a] += ((m * c) if scaled else m) * v
-            assert y.tolist() == ref, (kernel.__name__, s)
+            assert y.tolist() == ref, (scaled, s)
     a, b = rng.standard_normal(16), rng.standard_normal(16)
     f = float(rng.standard_normal())
     ref = [float(u) - f * float(v) for u, v in zip(a, b)]

@@ -114,23 +114,33 @@ def _matvec_t(WT, t, y, n):
     row of W at a time) the chord step was latency-bound."""
     for a in range(n):
         y[a] = 0.0
+    _add_product(WT, t, y, n, 1.0, False)
+
+
+@jit
+def _add_product(WT, t, y, n, s, scaled):
+    """y <- y + s W D t as _gemv16 (the same sums), by _gemv16 where it applies, else
+    row by row."""
     if GEMV16_MIN_N2 <= n <= 16:
-        _gemv16(WT, t, y, n, 1.0)
+        _gemv16(WT, t, y, n, s, scaled)
         return
     for b in range(n):
-        v = t[b]
+        v = s * t[b]
         row = WT[b]
+        c = row[n + 1] if scaled else 1.0
         for a in range(n):
-            y[a] += row[a] * v
+            y[a] += (row[a] * c) * v
 
 
-@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64)")
-def _gemv16(WT, t, y, n, s):
-    """y <- y + s W t for n <= 16, from the transpose WT of W (rows of at least 16
-    entries; those past n are read and dropped); s = +-1 (exact: the sum is that of
-    y[a] += row[a] * (s t[b]) row by row). Sixteen named sums, which the SLP vectoriser
-    turns into four 4-wide ones (6.5 against 12.7 us for 160 products of 14 x 14): a
-    loop over y's entries would go through memory at every row of WT."""
+@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64, boolean)")
+def _gemv16(WT, t, y, n, s, scaled):
+    """y <- y + s W D t for n <= 16, from the transpose WT of W (rows of at least
+    n + 2 and 16 entries; those from n on are read and dropped); s = +-1; D = diag(c)
+    with c[b] = WT[b, n + 1] if ``scaled`` (a line's couplings U kept beside its inverse
+    block, see _solve_blocks) else 1. Exact: the sum is that of y[a] += (W[a, b] c[b])
+    (s t[b]) row by row, the rounding of a stored W D. Sixteen named sums, which the SLP
+    vectoriser turns into four 4-wide ones (6.5 against 12.7 us for 160 products of
+    14 x 14): a loop over y's entries would go through memory at every row of WT."""
     y0 = y[0] if n > 0 else 0.0
     y1 = y[1] if n > 1 else 0.0
     y2 = y[2] if n > 2 else 0.0
@@ -150,81 +160,7 @@ def _gemv16(WT, t, y, n, s):
     for b in range(n):
         v = s * t[b]
         row = WT[b]
-        y0 += row[0] * v
-        y1 += row[1] * v
-        y2 += row[2] * v
-        y3 += row[3] * v
-        y4 += row[4] * v
-        y5 += row[5] * v
-        y6 += row[6] * v
-        y7 += row[7] * v
-        y8 += row[8] * v
-        y9 += row[9] * v
-        y10 += row[10] * v
-        y11 += row[11] * v
-        y12 += row[12] * v
-        y13 += row[13] * v
-        y14 += row[14] * v
-        y15 += row[15] * v
-    if n > 0:
-        y[0] = y0
-    if n > 1:
-        y[1] = y1
-    if n > 2:
-        y[2] = y2
-    if n > 3:
-        y[3] = y3
-    if n > 4:
-        y[4] = y4
-    if n > 5:
-        y[5] = y5
-    if n > 6:
-        y[6] = y6
-    if n > 7:
-        y[7] = y7
-    if n > 8:
-        y[8] = y8
-    if n > 9:
-        y[9] = y9
-    if n > 10:
-        y[10] = y10
-    if n > 11:
-        y[11] = y11
-    if n > 12:
-        y[12] = y12
-    if n > 13:
-        y[13] = y13
-    if n > 14:
-        y[14] = y14
-    if n > 15:
-        y[15] = y15
-
-
-@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64)")
-def _gemv16_scaled(WT, t, y, n, s):
-    """y <- y + s W diag(c) t with c[b] = WT[b, n + 1] (the line's couplings U kept
-    beside its inverse block, see _solve_blocks), otherwise as _gemv16; the products
-    (W[a, b] c[b]) t[b] are rounded as those of a stored W diag(c)."""
-    y0 = y[0] if n > 0 else 0.0
-    y1 = y[1] if n > 1 else 0.0
-    y2 = y[2] if n > 2 else 0.0
-    y3 = y[3] if n > 3 else 0.0
-    y4 = y[4] if n > 4 else 0.0
-    y5 = y[5] if n > 5 else 0.0
-    y6 = y[6] if n > 6 else 0.0
-    y7 = y[7] if n > 7 else 0.0
-    y8 = y[8] if n > 8 else 0.0
-    y9 = y[9] if n > 9 else 0.0
-    y10 = y[10] if n > 10 else 0.0
-    y11 = y[11] if n > 11 else 0.0
-    y12 = y[12] if n > 12 else 0.0
-    y13 = y[13] if n > 13 else 0.0
-    y14 = y[14] if n > 14 else 0.0
-    y15 = y[15] if n > 15 else 0.0
-    for b in range(n):
-        v = s * t[b]
-        row = WT[b]
-        c = row[n + 1]
+        c = row[n + 1] if scaled else 1.0
         y0 += (row[0] * c) * v
         y1 += (row[1] * c) * v
         y2 += (row[2] * c) * v
@@ -359,7 +295,6 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     W = dw[N]
     t = wv[0]
     u = wv[1]
-    fast = GEMV16_MIN_N2 <= n2 <= 16
     for i in range(n1):
         MT = dw[n1 + i]
         for a in range(n2):
@@ -404,16 +339,9 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
                 EpT = dw[i - 1]
                 for a in range(n2):
                     e[a] = 0.0
-                if fast:
-                    for q in range(n2):
-                        t[q] = -EpT[b, q] * Ld[i, q]
-                    _gemv16(MT, t, e, n2, 1.0)
-                else:
-                    for q in range(n2):
-                        w = -EpT[b, q] * Ld[i, q]
-                        m = MT[q]
-                        for a in range(n2):
-                            e[a] += w * m[a]
+                for q in range(n2):
+                    t[q] = -EpT[b, q] * Ld[i, q]
+                _add_product(MT, t, e, n2, 1.0, False)
             if last:
                 ub = Ud[i, b]
                 for a in range(n2):
@@ -428,21 +356,13 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
         ET = dw[i]
         BnT = dw[i + 1]
         MT = dw[n1 + i]
-        _back_a(i, dw, x, t)
+        _back_a(i, dw, x)
         for b in range(n2):
             e = ET[b]
             for a in range(n2):
                 u[a] = -e[a]
-            if fast:
-                # the scales of _gemv16_scaled are U_i, kept in column n2 + 1 of M_i^-1
-                _gemv16_scaled(MT, BnT[b], u, n2, -1.0)
-            else:
-                for q in range(n2):
-                    c = BnT[b, q]
-                    m = MT[q]
-                    uq = Ud[i, q]
-                    for a in range(n2):
-                        u[a] -= c * (m[a] * uq)
+            # C_i^T = diag(U_i) M_i^-T: the scales are U_i, kept in column n2 + 1 of M_i^-1
+            _add_product(MT, BnT[b], u, n2, -1.0, True)
             for a in range(n2):
                 e[a] = u[a]
     # border line: (D_N + diag(L_N) B_(N-1) + diag(U_N) B_0) x_N = r_N - L_N a_(N-1) - U_N a_0
@@ -468,25 +388,11 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
 
 
 @jit
-def _back_a(i, dw, x, t):
+def _back_a(i, dw, x):
     """x[i] <- a_i = y_i - C_i a_(i+1) = y_i - M_i^-1 (U_i a_(i+1)) (x[i] holds y_i,
-    x[i + 1] a_(i+1); t scratch; layout of dw as in _solve_blocks)."""
+    x[i + 1] a_(i+1); layout of dw as in _solve_blocks)."""
     n1, n2 = x.shape
-    MT = dw[n1 + i]
-    if GEMV16_MIN_N2 <= n2 <= 16:
-        _gemv16_scaled(MT, x[i + 1], x[i], n2, -1.0)
-        return
-    for a in range(n2):
-        t[a] = x[i, a]
-    xn = x[i + 1]
-    for q in range(n2):
-        v = xn[q]
-        m = MT[q]
-        uq = m[n2 + 1]
-        for a in range(n2):
-            t[a] -= (m[a] * uq) * v
-    for a in range(n2):
-        x[i, a] = t[a]
+    _add_product(dw[n1 + i], x[i + 1], x[i], n2, -1.0, True)
 
 
 @jit
@@ -500,18 +406,8 @@ def _border(r, dw, x, wv):
         t[a] = r[N, a] - cN[a, n2] * x[N - 1, a] - cN[a, n2 + 1] * x[0, a]
     _matvec_t(dw[N], t, x[N], n2)
     xN = x[N]
-    fast = GEMV16_MIN_N2 <= n2 <= 16
     for i in range(N):
-        BT = dw[i]
-        xi = x[i]
-        if fast:
-            _gemv16(BT, xN, xi, n2, 1.0)
-            continue
-        for q in range(n2):
-            v = xN[q]
-            m = BT[q]
-            for a in range(n2):
-                xi[a] += m[a] * v
+        _add_product(dw[i], xN, x[i], n2, 1.0, False)
 
 
 @jit
@@ -526,7 +422,7 @@ def _resolve(r, dw, x, wv):
             t[a] = r[i, a] - (MT[a, n2] * x[i - 1, a] if i > 0 else 0.0)
         _matvec_t(MT, t, x[i], n2)
     for i in range(N - 2, -1, -1):
-        _back_a(i, dw, x, t)
+        _back_a(i, dw, x)
     _border(r, dw, x, wv)
 
 
