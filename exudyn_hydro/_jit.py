@@ -23,14 +23,23 @@ def jit(fn):
     return njit(**JIT_OPTIONS)(fn)
 
 
+def jit_inline(fn):
+    """Compile ``fn`` with the package's options, inlined into its callers (numba IR), so
+    that it is compiled with them (with the SLP vectoriser in a ``jit_slp`` caller) and
+    costs no call: a call passes every array as seven arguments."""
+    return njit(inline="always", **JIT_OPTIONS)(fn)
+
+
 def jit_slp(*signatures):
     """Compile ``fn`` now, for ``signatures`` only, with LLVM's SLP vectoriser on.
 
     numba turns the SLP vectoriser off for all code since it miscompiled some (numba
-    #8705, #8852); this switches it on for the few straight-line kernels that are written
-    for it (direct._gemv16: sixteen named sums over a matrix row, 3.4x faster with it) and
-    leaves every other compilation as numba's default. Tests compare these kernels with
-    the order of their sums computed in plain Python, bit for bit.
+    #8705, #8852); this switches it on for the few kernels that are written for it (the
+    direct solver's block elimination and chord step, whose 16-wide block products,
+    direct._gemv16, sixteen named sums over a matrix row, are 2-3 times faster with it)
+    and leaves every other compilation as numba's default. Tests compare these kernels'
+    products with the same sums in plain Python, bit for bit, and their solves with
+    dense ones.
     """
     def deco(fn):
         old = numba.config.SLP_VECTORIZE

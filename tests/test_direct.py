@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import exudyn_hydro as eh
+from exudyn_hydro._jit import jit_slp
 from exudyn_hydro.kernels import direct as D
 
 from orbits import grooved_film, orbit_steps, whirl_orbit
@@ -55,11 +56,22 @@ def test_block_elimination_solves_the_periodic_system(n1, n2):
     assert np.abs(x2 - xe2).max() < 1e-12 * np.abs(xe2).max()
 
 
+# the products as the solver compiles them: inlined into a caller built with the SLP
+# vectoriser (which numba keeps off for its miscompilations)
+@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64, boolean)")
+def _gemv16_slp(WT, t, y, n, s, scaled):
+    D._gemv16(WT, t, y, n, s, scaled)
+
+
+@jit_slp("void(float64[::1], float64[::1], float64)")
+def _row_axpy16_slp(a, b, f):
+    D._row_axpy16(a, b, f)
+
+
 @pytest.mark.parametrize("n", [D.GEMV16_MIN_N2, 7, 14, 15, 16])
 def test_block_products_sum_in_row_order_bit_for_bit(n):
-    """The 16-wide products (compiled with the SLP vectoriser, which numba keeps off for
-    its miscompilations) against the same sums in plain Python, exactly; what lies past
-    a row's n entries (here NaN) must not reach the result."""
+    """The 16-wide products, SLP-vectorised, against the same sums in plain Python,
+    exactly; what lies past a row's n entries (here NaN) must not reach the result."""
     rng = np.random.default_rng(n)
     WT = np.full((n, max(n + 2, 16)), np.nan)
     WT[:, :n] = rng.standard_normal((n, n))
@@ -69,7 +81,7 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
         for s in (1.0, -1.0):
             y0 = rng.standard_normal(n)
             y = y0.copy()
-            D._gemv16(WT, t, y, n, s, scaled)
+            _gemv16_slp(WT, t, y, n, s, scaled)
             ref = [float(v) for v in y0]
             for b in range(n):
                 v = s * float(t[b])
@@ -81,7 +93,7 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
     a, b = rng.standard_normal(16), rng.standard_normal(16)
     f = float(rng.standard_normal())
     ref = [float(u) - f * float(v) for u, v in zip(a, b)]
-    D._row_axpy16(a, b, f)
+    _row_axpy16_slp(a, b, f)
     assert a.tolist() == ref
 
 

@@ -27,7 +27,7 @@ flow comes from, and the cell's own slope dF K on the diagonal; supply cells are
 identity rows. A row whose diagonal would not be positive (a closing gap's storage
 slope) gets the sum of its couplings instead.
 """
-from .._jit import jit, jit_slp
+from .._jit import jit, jit_inline, jit_slp
 from .reynolds import residual_field, span_of, _apply_update
 
 #: Films with at most this many cells in the open direction can be solved by direct
@@ -107,7 +107,7 @@ def _assemble(F, dF, g1, c1, g2, c2, fixed, Ks, Ld, Ud, Dg, Sd, Nd):
             Nd[i, j] = ln
 
 
-@jit
+@jit_inline
 def _matvec_t(WT, t, y, n):
     """y <- W t from the transpose WT of W (n x n): a sum of the contiguous rows of WT,
     all n entries of y advancing together. As n dependent chains of additions (one
@@ -117,7 +117,7 @@ def _matvec_t(WT, t, y, n):
     _add_product(WT, t, y, n, 1.0, False)
 
 
-@jit
+@jit_inline
 def _add_product(WT, t, y, n, s, scaled):
     """y <- y + s W D t as _gemv16 (the same sums), by _gemv16 where it applies, else
     row by row."""
@@ -132,15 +132,16 @@ def _add_product(WT, t, y, n, s, scaled):
             y[a] += (row[a] * c) * v
 
 
-@jit_slp("void(float64[:, ::1], float64[::1], float64[::1], int64, float64, boolean)")
+@jit_inline
 def _gemv16(WT, t, y, n, s, scaled):
     """y <- y + s W D t for n <= 16, from the transpose WT of W (rows of at least
     n + 2 and 16 entries; those from n on are read and dropped); s = +-1; D = diag(c)
     with c[b] = WT[b, n + 1] if ``scaled`` (a line's couplings U kept beside its inverse
     block, see _solve_blocks) else 1. Exact: the sum is that of y[a] += (W[a, b] c[b])
     (s t[b]) row by row, the rounding of a stored W D. Sixteen named sums, which the SLP
-    vectoriser turns into four 4-wide ones (6.5 against 12.7 us for 160 products of
-    14 x 14): a loop over y's entries would go through memory at every row of WT."""
+    vectoriser turns into four 4-wide ones where it is inlined (_resolve, _solve_blocks:
+    jit_slp; 6.5 against 12.7 us for 160 products of 14 x 14 called, less inlined): a
+    loop over y's entries would go through memory at every row of WT."""
     y0 = y[0] if n > 0 else 0.0
     y1 = y[1] if n > 1 else 0.0
     y2 = y[2] if n > 2 else 0.0
@@ -211,7 +212,7 @@ def _gemv16(WT, t, y, n, s, scaled):
         y[15] = y15
 
 
-@jit_slp("void(float64[::1], float64[::1], float64)")
+@jit_inline
 def _row_axpy16(a, b, f):
     """a[:16] <- a[:16] - f b[:16] (rows of at least 16 entries, all written; _invert's
     row operations, vectorised as _gemv16)."""
@@ -249,7 +250,7 @@ def _row_axpy16(a, b, f):
     a[15] = y15
 
 
-@jit
+@jit_inline
 def _invert(W, n):
     """W[:, :n] <- its inverse, in place (Gauss-Jordan without pivoting: the film
     matrices' pivots stay positive). For n = 14 (rows of 16 entries in the workspace's
@@ -275,7 +276,48 @@ def _invert(W, n):
                         W[r, c] -= f * W[k, c]
 
 
-@jit
+@jit_inline
+def _back_a(i, dw, x):
+    """x[i] <- a_i = y_i - C_i a_(i+1) = y_i - M_i^-1 (U_i a_(i+1)) (x[i] holds y_i,
+    x[i + 1] a_(i+1); layout of dw as in _solve_blocks)."""
+    n1, n2 = x.shape
+    _add_product(dw[n1 + i], x[i + 1], x[i], n2, -1.0, True)
+
+
+@jit_inline
+def _border(r, dw, x, wv):
+    """x_N from the border line (dw[N]: its inverse, transposed), then x_i = a_i + B_i x_N."""
+    n1, n2 = r.shape
+    N = n1 - 1
+    t = wv[0]
+    cN = dw[n1 + N]
+    for a in range(n2):
+        t[a] = r[N, a] - cN[a, n2] * x[N - 1, a] - cN[a, n2 + 1] * x[0, a]
+    _matvec_t(dw[N], t, x[N], n2)
+    xN = x[N]
+    for i in range(N):
+        _add_product(dw[i], xN, x[i], n2, 1.0, False)
+
+
+@jit_slp("void(float64[:, ::1], float64[:, :, ::1], float64[:, ::1], float64[:, ::1])")
+def _resolve(r, dw, x, wv):
+    """x <- J^-1 r with the factors of the last _solve_blocks (a chord step)."""
+    n1, n2 = r.shape
+    N = n1 - 1
+    t = wv[0]
+    for i in range(N):
+        MT = dw[n1 + i]
+        for a in range(n2):
+            t[a] = r[i, a] - (MT[a, n2] * x[i - 1, a] if i > 0 else 0.0)
+        _matvec_t(MT, t, x[i], n2)
+    for i in range(N - 2, -1, -1):
+        _back_a(i, dw, x)
+    _border(r, dw, x, wv)
+
+
+@jit_slp("void(float64[:, ::1], float64[:, ::1], float64[:, ::1], float64[:, ::1], "
+         "float64[:, ::1], float64[:, ::1], float64[:, :, ::1], float64[:, ::1], "
+         "float64[:, ::1])")
 def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     """x <- J^-1 r for the periodic block-tridiagonal J of _assemble (r, x: (n1, n2)).
 
@@ -385,45 +427,6 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
             W[b, a] = w
     _border(r, dw, x, wv)
     dw[2 * n1, 0, VALID] = 1.0
-
-
-@jit
-def _back_a(i, dw, x):
-    """x[i] <- a_i = y_i - C_i a_(i+1) = y_i - M_i^-1 (U_i a_(i+1)) (x[i] holds y_i,
-    x[i + 1] a_(i+1); layout of dw as in _solve_blocks)."""
-    n1, n2 = x.shape
-    _add_product(dw[n1 + i], x[i + 1], x[i], n2, -1.0, True)
-
-
-@jit
-def _border(r, dw, x, wv):
-    """x_N from the border line (dw[N]: its inverse, transposed), then x_i = a_i + B_i x_N."""
-    n1, n2 = r.shape
-    N = n1 - 1
-    t = wv[0]
-    cN = dw[n1 + N]
-    for a in range(n2):
-        t[a] = r[N, a] - cN[a, n2] * x[N - 1, a] - cN[a, n2 + 1] * x[0, a]
-    _matvec_t(dw[N], t, x[N], n2)
-    xN = x[N]
-    for i in range(N):
-        _add_product(dw[i], xN, x[i], n2, 1.0, False)
-
-
-@jit
-def _resolve(r, dw, x, wv):
-    """x <- J^-1 r with the factors of the last _solve_blocks (a chord step)."""
-    n1, n2 = r.shape
-    N = n1 - 1
-    t = wv[0]
-    for i in range(N):
-        MT = dw[n1 + i]
-        for a in range(n2):
-            t[a] = r[i, a] - (MT[a, n2] * x[i - 1, a] if i > 0 else 0.0)
-        _matvec_t(MT, t, x[i], n2)
-    for i in range(N - 2, -1, -1):
-        _back_a(i, dw, x)
-    _border(r, dw, x, wv)
 
 
 @jit
