@@ -18,7 +18,7 @@ iterations, the same field to 2e-8 of its span; with the chord steps below 5.0 /
 film (orbit step 0.1 rad) it is twice the multigrid's time: its cavitation fronts move
 cells across the kink and force factorings (~0.25 ms each, session 20). A thrust film's cavitated
 zones are small (the bench's 160 x 14 films: ~150 of 2240 cells): there the chord steps
-(26-28 us a step against 165 us a line-multigrid iteration) carry nearly every solve, and
+(23 us a step against 165 us a line-multigrid iteration) carry nearly every solve, and
 a factoring comes every ~11 solves.
 
 Matrix entries are those of reynolds._newton_row in both directions (kg/s per Pa):
