@@ -42,7 +42,9 @@ def jit_slp(*signatures):
     dense ones.
     """
     def deco(fn):
-        old = numba.config.SLP_VECTORIZE
+        # numba reads the switch whenever it builds an LLVM pass pipeline (checked with
+        # numba 0.68); one that does not compiles these kernels correctly, only slower
+        old = getattr(numba.config, "SLP_VECTORIZE", 0)
         numba.config.SLP_VECTORIZE = 1
         try:
             return njit(list(signatures), **JIT_OPTIONS)(fn)
