@@ -63,11 +63,6 @@ def _gemv16_slp(WT, t, y, n, s, scaled):
     D._gemv16(WT, t, y, n, s, scaled)
 
 
-@jit_slp("void(float64[::1], float64[::1], float64)")
-def _row_axpy16_slp(a, b, f):
-    D._row_axpy16(a, b, f)
-
-
 @pytest.mark.parametrize("n", [D.GEMV16_MIN_N2, 7, 14, 15, 16])
 def test_block_products_sum_in_row_order_bit_for_bit(n):
     """The 16-wide products, SLP-vectorised, against the same sums in plain Python,
@@ -90,11 +85,6 @@ def test_block_products_sum_in_row_order_bit_for_bit(n):
                     m = float(WT[b, a])
                     ref[a] += ((m * c) if scaled else m) * v
             assert y.tolist() == ref, (scaled, s)
-    a, b = rng.standard_normal(16), rng.standard_normal(16)
-    f = float(rng.standard_normal())
-    ref = [float(u) - f * float(v) for u, v in zip(a, b)]
-    _row_axpy16_slp(a, b, f)
-    assert a.tolist() == ref
 
 
 def test_direct_newton_is_opt_in_and_only_for_narrow_films():

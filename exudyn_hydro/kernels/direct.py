@@ -213,67 +213,22 @@ def _gemv16(WT, t, y, n, s, scaled):
 
 
 @jit_inline
-def _row_axpy16(a, b, f):
-    """a[:16] <- a[:16] - f b[:16] (rows of at least 16 entries, all written; _invert's
-    row operations, vectorised as _gemv16)."""
-    y0 = a[0] - f * b[0]
-    y1 = a[1] - f * b[1]
-    y2 = a[2] - f * b[2]
-    y3 = a[3] - f * b[3]
-    y4 = a[4] - f * b[4]
-    y5 = a[5] - f * b[5]
-    y6 = a[6] - f * b[6]
-    y7 = a[7] - f * b[7]
-    y8 = a[8] - f * b[8]
-    y9 = a[9] - f * b[9]
-    y10 = a[10] - f * b[10]
-    y11 = a[11] - f * b[11]
-    y12 = a[12] - f * b[12]
-    y13 = a[13] - f * b[13]
-    y14 = a[14] - f * b[14]
-    y15 = a[15] - f * b[15]
-    a[0] = y0
-    a[1] = y1
-    a[2] = y2
-    a[3] = y3
-    a[4] = y4
-    a[5] = y5
-    a[6] = y6
-    a[7] = y7
-    a[8] = y8
-    a[9] = y9
-    a[10] = y10
-    a[11] = y11
-    a[12] = y12
-    a[13] = y13
-    a[14] = y14
-    a[15] = y15
-
-
-@jit_inline
 def _invert(W, n):
     """W[:, :n] <- its inverse, in place (Gauss-Jordan without pivoting: the film
-    matrices' pivots stay positive). For n = 14 (rows of 16 entries in the workspace's
-    blocks of n + 2) the row operations go through _row_axpy16, which also writes (and
-    leaves meaningless) columns 14 and 15: 2.25 against 2.93 us per inversion; from
-    n = 15 the loop vectoriser takes the loop (2.07 / 1.98 us at n = 15 / 16, against
-    2.25 / 2.33 us by _row_axpy16), below 14 the loop is short."""
-    wide = W.shape[1] >= 16 and n == 14
+    matrices' pivots stay positive). Inlined into the SLP-compiled _solve_blocks, its
+    plain row loops are as fast as 16-wide named rows (measured: 490 against 548 us per
+    160 x 14 factoring)."""
     for k in range(n):
         inv = 1.0 / W[k, k]
         W[k, k] = 1.0
         for c in range(n):
             W[k, c] *= inv
-        rk = W[k]
         for r in range(n):
             if r != k:
                 f = W[r, k]
                 W[r, k] = 0.0
-                if wide:
-                    _row_axpy16(W[r], rk, f)
-                else:
-                    for c in range(n):
-                        W[r, c] -= f * W[k, c]
+                for c in range(n):
+                    W[r, c] -= f * W[k, c]
 
 
 @jit_inline
@@ -329,8 +284,9 @@ def _solve_blocks(r, Ld, Ud, Dg, Sd, Nd, dw, x, wv):
     dw[N] the border system's inverse; dw[n1 + i] M_i^-1 (i < N) with line i's couplings
     L_i, U_i in its columns n2, n2 + 1 (i <= N); dw[2 n1] the bookkeeping. C_i is not
     stored: a chord step (_resolve) forms C_i v as M_i^-1 (U_i v), which reads a third
-    less memory (the factors outgrow the L2 cache: the chord steps are bound by their
-    reads). wv (8, n2) scratch; x doubles as y and a.
+    less memory (a 160 x 14 film's factors outgrow a 512 KB L2 cache; from L3 a chord
+    step takes the same ~170 ns a line as from L2, from main memory twice that).
+    wv (8, n2) scratch; x doubles as y and a.
     """
     n1, n2 = r.shape
     N = n1 - 1

@@ -29,16 +29,16 @@ def saturation_pressure(T, r0, alpha_b, p0, T0):
 @jit
 def fraction_and_slope(p, T, r0, alpha_b, p0, T0):
     """F(p, T) (-) and dF/dp (1/Pa); the slope is 0 where F is capped at 1."""
+    aT0 = (r0 + alpha_b) * p0 * T      # a T0 (Pa K), a = aT0 / T0
     if p <= 0.0:
         # one-sided slope at p = 0 keeps Newton moving out of a fully degassed cell
-        a = (r0 + alpha_b) * p0 * T / T0
-        return 0.0, 1.0 / a
+        return 0.0, 1.0 / (aT0 / T0)
     # at or above the saturation pressure (alpha_B p >= a, multiplied out by T0): all gas
     # dissolved -- tested first, without the two divisions, for the filled cells that
     # most sweeps and updates visit
-    if alpha_b * p * T0 >= (r0 + alpha_b) * p0 * T:
+    if alpha_b * p * T0 >= aT0:
         return 1.0, 0.0
-    a = (r0 + alpha_b) * p0 * T / T0
+    a = aT0 / T0
     d = a + (1.0 - alpha_b) * p
     F = p / d
     if F >= 1.0:
