@@ -224,3 +224,35 @@ def test_predicted_columns_are_the_derivative_in_fewer_iterations(monkeypatch):
     for J, Ja in ((Jq, Jq_a), (Jv, Jv_a), (Jq_h, Jq_a), (Jv_h, Jv_a)):
         assert np.abs(J - Ja).max() < 5e-3 * np.abs(Ja).max()
     assert n_pred < 0.8 * n_held, (n_pred, n_held)
+
+
+@pytest.mark.parametrize("lam", [2e3, 0.75 / (0.36 * 5e-5)])
+def test_newton_direction_columns_give_newtons_combination_in_half_the_solves(lam):
+    """Inside Newton's Jacobian request (``RotorModel.newton_rate`` = fODE2_t / fODE2
+    known) a journal coupling differentiates along Newton's directions (x_j + e,
+    v_j + lambda e): its df/dq must then be the combination D_x + lambda D_v of the
+    separate columns (within 5e-3 of the largest entry, as the held columns above), its
+    df/dq_t zero, and it must take 4 film solves fewer (4 columns instead of 8). lambda (1/s): a slow
+    rate where the stiffness part dominates, and gamma / (beta h) of a generalized-alpha
+    step of 5e-5 s (damping part ~100 times the stiffness part)."""
+    from exudyn_hydro.elements import _coupling as CP
+    mbs, model, c, t = _element_after_steps()
+    q, v = model.coordinates()
+    with CP.held_differences(mbs):
+        c.force(t, q, v)
+        n0 = c.n_solves
+        _, Jq, Jv = c.jacobian(t, q, v)             # separate columns
+        n_sep = c.n_solves - n0
+        c.force(t, q, v)
+        n0 = c.n_solves
+        model.newton_rate = lam
+        try:
+            _, Cq, Cv = c.jacobian(t, q, v)
+        finally:
+            model.newton_rate = None
+        n = c.n_solves - n0
+    ref = Jq + lam * Jv
+    assert np.abs(Cq - ref).max() < 5e-3 * np.abs(ref).max()
+    assert not Cv.any()
+    # (both with the base solve at the film tolerance that a loose residual needs)
+    assert n == n_sep - 4, (n, n_sep)

@@ -98,6 +98,17 @@ def edge_contact(kin, f, clearance, half_length, k, delta):
     CM.edge_contact(kin, f, clearance, half_length, k, delta, CONTACT_ONSET)
 
 
+#: Inside ``held_differences``, a Jacobian that Newton asks for (``RotorModel.newton_rate``
+#: known) differentiates the loads along Newton's own directions: Newton moves the
+#: positions x and their rates v of a step together, dv = lambda dx with lambda =
+#: fODE2_t / fODE2 = gamma / (beta h) (1/s), and uses only fODE2 (D_x + lambda D_v) of
+#: the derivatives. One solve per position entry (x_j + e, v_j + lambda e) gives that
+#: column exactly, half the solves of separate position and rate columns; the Jacobian
+#: returns it as df/dq (df/dq_t: the spin columns only). The field derivatives kept for
+#: the predicted starts (PREDICT_COLUMNS, PREDICT_CHAIN) are then those along Newton's
+#: directions too, which is what a chained start moves along.
+NEWTON_DIRECTION_DIFFERENCES = True
+
 _HELD_KEY = "heldDifferences"
 #: Inside ``held_differences``, Newton's residual evaluations after the first of a step
 #: start from the previous one's fields instead of the accepted history's extrapolation
@@ -328,10 +339,20 @@ class Coupling:
     def kinematics_text(self):
         return np.array2string(self._kin, precision=4)
 
-    def _differences(self, t, dt, k0, f0, index, steps):
+    def _newton_rate(self):
+        """Newton's rate-to-position ratio lambda (1/s) for NEWTON_DIRECTION_DIFFERENCES,
+        or None (separate position and rate columns)."""
+        if not (NEWTON_DIRECTION_DIFFERENCES and self.model is not None
+                and self._reg.get(_HELD_KEY, False)):
+            return None
+        return getattr(self.model, "newton_rate", None)
+
+    def _differences(self, t, dt, k0, f0, index, steps, rate=None, n_pos=0):
         """Finite-difference columns of the loads (``self._loads``) with respect to the
         kinematics entries ``index`` (steps ``steps``) about ``k0``: forward from ``f0``,
-        or central when ``f0`` is None. Leaves ``self._kin`` at k0."""
+        or central when ``f0`` is None. ``rate`` lambda (1/s): entry index[c] + n_pos (its
+        rate) moves by lambda steps[c] along with it (NEWTON_DIRECTION_DIFFERENCES). Leaves
+        ``self._kin`` at k0."""
         kin = self._kin
         D = None
         films = self.films() if self._reg.get(_HELD_KEY, False) else ()
@@ -345,16 +366,26 @@ class Coupling:
             for col, (j, hj) in enumerate(zip(index, steps)):
                 kin[:] = k0
                 kin[j] += hj
+                if rate is not None:
+                    kin[j + n_pos] += rate * hj
                 fp = self._column_loads(t, dt, pred, j, hj)
                 if D is None:
                     D = np.empty((fp.size, len(steps)))
                 if f0 is None:
                     fp = fp.copy()      # the next solve overwrites the loads' buffer
                     kin[j] -= 2.0 * hj
+                    if rate is not None:
+                        kin[j + n_pos] -= 2.0 * rate * hj
                     CM.difference_column(fp, self._column_loads(t, dt, pred, j, -hj),
                                          2.0 * hj, D, col)
                 else:
                     CM.difference_column(fp, f0, hj, D, col)
+            if rate is not None:
+                # the position entries' field derivatives are along Newton's directions,
+                # which include the rates': a chained start moves by the positions' change
+                for _, _, _, known in pred:
+                    for j in index:
+                        known[j + n_pos] = False
         finally:
             for f, base, _, _ in pred:     # back to the base solve's fields
                 f.held_pressure[:] = base
@@ -722,10 +753,19 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         hx = POSITION_STEP * c
         v = max(math.hypot(k0[4], k0[5]), hl * math.hypot(k0[6], k0[7]))
         hv = VELOCITY_STEP * max(v, VELOCITY_FLOOR)
-        D = self._differences(t, dt, k0, f0, range(8),
-                              (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl))
-        Jq = self.B @ D[:, :4] @ self.A
-        Jv = self.B @ D[:, 4:] @ self.A
+        rate = self._newton_rate()
+        if rate is None:
+            D = self._differences(t, dt, k0, f0, range(8),
+                                  (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl))
+            Jq = self.B @ D[:, :4] @ self.A
+            Jv = self.B @ D[:, 4:] @ self.A
+        else:
+            # along Newton's directions, the rate steps as in the separate columns
+            hr = hv / rate
+            D = self._differences(t, dt, k0, f0, range(4), (hr, hr, hr / hl, hr / hl),
+                                  rate, 4)
+            Jq = self.B @ D @ self.A
+            Jv = np.zeros_like(Jq)
         for s, ik in ((self._sj, 8), (self._sb, 9)):
             if s >= 0:
                 hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
@@ -822,10 +862,15 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         s, r = self._scale
         hx = POSITION_STEP * s
         hv = VELOCITY_STEP * max(abs(k0[3]), VELOCITY_FLOOR)
-        D = self._differences(t, dt, k0, f0, range(6),
-                              (hx, hx / r, hx / r, hv, hv / r, hv / r))
+        rate = self._newton_rate()
         self._last_is_base = False
-        return self.dofs, D[:, :3], D[:, 3:]
+        if rate is None:
+            D = self._differences(t, dt, k0, f0, range(6),
+                                  (hx, hx / r, hx / r, hv, hv / r, hv / r))
+            return self.dofs, D[:, :3], D[:, 3:]
+        hr = hv / rate      # along Newton's directions (see JournalCoupling.jacobian)
+        D = self._differences(t, dt, k0, f0, range(3), (hr, hr / r, hr / r), rate, 3)
+        return self.dofs, D, np.zeros_like(D)
 
     def outputs(self):
         o = self.bearing.out

@@ -93,6 +93,7 @@ class RotorModel:
         self.gravity = np.zeros(3)
         self.force_calls = 0
         self.jacobian_calls = 0
+        self.newton_rate = None
         self._calls_mark = 0
         self._jac_mark = 0
         self._jac_age = 0
@@ -225,9 +226,13 @@ class RotorModel:
 
     def jacobian_user_function(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.jacobian_calls += 1
+        # Newton's ratio of rate to position increments (1/s): the bearings' Jacobians
+        # inside time integration differentiate along it (elements._coupling,
+        # NEWTON_DIRECTION_DIFFERENCES); None where the request is not Newton's
         sp = self.speed_profile
         if self._const and not self._forces:
             return self._zeros
+        self.newton_rate = fODE2_t / fODE2 if fODE2 > 0.0 and fODE2_t > 0.0 else None
         if self._const:
             J = np.zeros((self.n_dof, self.n_dof))
         else:
@@ -238,10 +243,13 @@ class RotorModel:
             J = (fODE2 * dom + fODE2_t * om) * self.G
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
-            for res in self.hooks.run(self._jacobian_hooks, self._safe, t, q, q_t):
-                if res is None:
-                    continue
-                _add_hook_jacobian(J, *res, fODE2, fODE2_t)
+            try:
+                for res in self.hooks.run(self._jacobian_hooks, self._safe, t, q, q_t):
+                    if res is None:
+                        continue
+                    _add_hook_jacobian(J, *res, fODE2, fODE2_t)
+            finally:
+                self.newton_rate = None     # only for this request
         return J
 
     def pre_step(self, mbs, t):
