@@ -141,10 +141,15 @@ CHAIN_BASE_SOLVES = True
 #: half-Sommerfeld; time-step errors 1e-7 .. 7e-6 m), the same force calls and
 #: evaluations, two-phase iterations per solve 2.09 -> 1.45 (Jeffcott) and 2.74 -> 2.28
 #: (ring); the coarse V4 run-up's displacements within 5.4e-11 m, its onset the same.
-RESIDUAL_FACTOR = 100.0
+#: 3e-5 (300 times) instead of 1e-5 (session 21, with the Jacobians of
+#: NEWTON_DIRECTION_DIFFERENCES and JACOBIAN_MIN_AGE 5; 400 steps, --reference): the
+#: ring's trajectory 0.97e-9 m from the reference (1.50e-9 m before), the Jeffcott rotor's
+#: 2.13e-9 m (1.68e-9 m; its second-half time-step error is 3.7e-8 m), two-phase
+#: iterations per solve 2.56 -> 2.39 (ring). 1e-4 took 2.31 but moved the ring 1.78e-9 m.
+RESIDUAL_FACTOR = 300.0
 PREDICTOR_FACTOR = 1000.0
 #: ... but never looser than these (-), nor than the film's own tolerance.
-MAX_RESIDUAL_TOLERANCE = 1e-5
+MAX_RESIDUAL_TOLERANCE = 3e-5
 MAX_PREDICTOR_TOLERANCE = 1e-4
 #: Not for the complementarity models: while their cavitated set still changes, the
 #: update-based stopping test is no bound on the error (a semi-floating ring with

@@ -54,8 +54,14 @@ _ROTOR_KEY = "exudyn_hydro"
 #: that converges takes 2 calls, and film iterations per film and step are: (4, 10) 9.4 /
 #: 14.9; (4, 5) 9.4 / 15.6; (3, 5) 8.0 / 17.3; (3, 10) 8.0 / 15.2; (3, 20) 8.0 / 15.0
 #: (2.02 / 3.60 force calls). The run-up renews on Omega already.
+#: Session 21, with Newton's Jacobians at half the film solves
+#: (_coupling.NEWTON_DIRECTION_DIFFERENCES), two-phase ring, 400 steps (--reference):
+#: (3, 20) 2.79 force calls, 0.050 Jacobians and 15.12 film evaluations per step;
+#: (3, 10) 2.60, 0.075, 14.78; (3, 5) 2.45, 0.113, 14.95, the film iterations per step
+#: 38.7 / 35.5 / 35.7 (with the residual tolerance of _coupling.RESIDUAL_FACTOR 300);
+#: the Jeffcott rotor renews twice in 400 steps with any of them.
 SLOW_STEP_CALLS = 3
-JACOBIAN_MIN_AGE = 20
+JACOBIAN_MIN_AGE = 5
 
 
 class RotorModel:
