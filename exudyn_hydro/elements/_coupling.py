@@ -142,10 +142,11 @@ CHAIN_BASE_SOLVES = True
 #: evaluations, two-phase iterations per solve 2.09 -> 1.45 (Jeffcott) and 2.74 -> 2.28
 #: (ring); the coarse V4 run-up's displacements within 5.4e-11 m, its onset the same.
 #: 3e-5 (300 times) instead of 1e-5 (session 21, with the Jacobians of
-#: NEWTON_DIRECTION_DIFFERENCES and JACOBIAN_MIN_AGE 5; 400 steps, --reference): the
-#: ring's trajectory 0.97e-9 m from the reference (1.50e-9 m before), the Jeffcott rotor's
-#: 2.13e-9 m (1.68e-9 m; its second-half time-step error is 3.7e-8 m), two-phase
-#: iterations per solve 2.56 -> 2.39 (ring). 1e-4 took 2.31 but moved the ring 1.78e-9 m.
+#: NEWTON_DIRECTION_DIFFERENCES; 400 steps, --reference): the ring's trajectory 1.47e-9
+#: m from the reference (1.50e-9 m before; 0.97e-9 m with rotor.JACOBIAN_MIN_AGE 5), the
+#: Jeffcott rotor's 2.13e-9 m (1.68e-9 m; its second-half time-step error is 3.7e-8 m),
+#: two-phase iterations per solve 2.56 -> 2.41 (ring). 1e-4 took 2.31 but moved the ring
+#: 1.78e-9 m.
 RESIDUAL_FACTOR = 300.0
 PREDICTOR_FACTOR = 1000.0
 #: ... but never looser than these (-), nor than the film's own tolerance.
@@ -748,7 +749,11 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         give the same trajectory within 4e-10 m of a full-Newton 1e-10 reference over 250
         steps of a violent start (the time-step error there is 1.4e-6 m), with 20 % fewer
         film solves for forward. (Forward once made the semi-floating ring run with
-        bushing contact fail; that ended with the contact onset inside the clearance.)"""
+        bushing contact fail; that ended with the contact onset inside the clearance.)
+        Newton's own request inside time integration differentiates along Newton's
+        directions instead (NEWTON_DIRECTION_DIFFERENCES): 4 film solves plus 1 per spin
+        dof, df/dq the combination fODE2 df/dq + fODE2_t df/dq_t over fODE2, df/dq_t
+        the spin columns only."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)
@@ -858,7 +863,8 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
     def jacobian(self, t, q, q_t):
         """(dofs, df/dq, df/dq_t) by finite differences in (uz, tilts) and their rates:
         forward (6 solves, the residual evaluation at the same state as base point) or
-        central (12), as ``fd_scheme``."""
+        central (12), as ``fd_scheme``; Newton's own request along Newton's directions
+        (3 solves, see JournalCoupling.jacobian)."""
         self.n_jacobian += 1
         self._set_kin(t, q, q_t)
         dt = self.dt(t)

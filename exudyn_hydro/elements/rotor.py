@@ -55,13 +55,13 @@ _ROTOR_KEY = "exudyn_hydro"
 #: 14.9; (4, 5) 9.4 / 15.6; (3, 5) 8.0 / 17.3; (3, 10) 8.0 / 15.2; (3, 20) 8.0 / 15.0
 #: (2.02 / 3.60 force calls). The run-up renews on Omega already.
 #: Session 21, with Newton's Jacobians at half the film solves
-#: (_coupling.NEWTON_DIRECTION_DIFFERENCES), two-phase ring, 400 steps (--reference):
-#: (3, 20) 2.79 force calls, 0.050 Jacobians and 15.12 film evaluations per step;
-#: (3, 10) 2.60, 0.075, 14.78; (3, 5) 2.45, 0.113, 14.95, the film iterations per step
-#: 38.7 / 35.5 / 35.7 (with the residual tolerance of _coupling.RESIDUAL_FACTOR 300);
-#: the Jeffcott rotor renews twice in 400 steps with any of them.
+#: (_coupling.NEWTON_DIRECTION_DIFFERENCES) and RESIDUAL_FACTOR 300, 1000 steps: the
+#: two-phase ring takes (3, 20) 2.69 force calls, 0.053 Jacobians and 34.7 film
+#: iterations per step, (3, 10) 2.55, 0.076, 34.3, (3, 5) 2.43, 0.105, 34.3 -- the
+#: same work; the Jeffcott rotor (200 steps) 1.45 iterations per solve at (3, 20) and
+#: 1.91 at (3, 5) (649 against 759 us a step), with the same four Jacobians in 400 steps.
 SLOW_STEP_CALLS = 3
-JACOBIAN_MIN_AGE = 5
+JACOBIAN_MIN_AGE = 20
 
 
 class RotorModel:
