@@ -232,12 +232,13 @@ class RotorModel:
 
     def jacobian_user_function(self, mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
         self.jacobian_calls += 1
-        # Newton's ratio of rate to position increments (1/s): the bearings' Jacobians
-        # inside time integration differentiate along it (elements._coupling,
-        # NEWTON_DIRECTION_DIFFERENCES); None where the request is not Newton's
         sp = self.speed_profile
         if self._const and not self._forces:
             return self._zeros
+        # Newton's ratio of rate to position increments (1/s): the bearings' Jacobians
+        # inside time integration differentiate along it (elements._coupling,
+        # NEWTON_DIRECTION_DIFFERENCES, only inside held_differences, so not in a
+        # linearisation); None where a factor is zero
         self.newton_rate = fODE2_t / fODE2 if fODE2 > 0.0 and fODE2_t > 0.0 else None
         if self._const:
             J = np.zeros((self.n_dof, self.n_dof))

@@ -46,13 +46,6 @@ def bore_clearance(theta, c_l, e_p, n_lobes, theta_s, alpha):
 
 
 @jit
-def lobe_index(theta, n_lobes, theta_s):
-    """Index (0 .. n_lobes - 1) of the lobe that bore angle theta (rad) lies on."""
-    s = TWO_PI / n_lobes
-    return int(math.floor(((theta - theta_s) % TWO_PI) / s))
-
-
-@jit
 def gap(theta, z, kin, geo):
     """Film thickness h (m) and its rate dh/dt (m/s) at (theta, z), without the floor."""
     c, dc = bore_clearance(theta - kin[10], geo[2], geo[3], int(geo[4]), geo[5], geo[6])
@@ -195,11 +188,7 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
         g1i = g1[i]
         c1i = c1[i]
         fl1i = fl1[i]
-        # a face between two lobes sees the step of the bore; within a lobe the profile
-        # is continuous and both sides are the same face (~1e-9 dth apart)
-        step = lobed and (lobe_index(th_f - side - phi_b, n_lobes, th_s)
-                          != lobe_index(th_f + side - phi_b, n_lobes, th_s))
-        if step:
+        if lobed:
             for j in range(n2):
                 ef_ = f0 + (-0.5 * L + j * dz + 0.5 * dz) * f1
                 hm = clm - ef_
