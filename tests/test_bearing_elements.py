@@ -270,27 +270,14 @@ def test_thrust_newton_direction_columns(lam):
     df/dq must be D_x + lambda D_v of the separate columns (within 5e-3 of the largest
     entry), df/dq_t zero, in 3 film solves fewer (3 columns instead of 6). lambda (1/s):
     stiffness-dominated and damping-dominated."""
-    from exudyn_hydro.elements import _coupling as CP
+    from newton_columns import both_jacobians
     SC, mbs, it, tb = _thrust_rotor(True)
-    c = tb["bearing"].coupling
-    model = it["model"]
     q = np.zeros(5)
     q[4], q[2], q[3] = 2e-6, 1e-4, -5e-5
     v = np.zeros(5)
     v[4], v[2] = 1e-3, 0.05
-    with CP.held_differences(mbs):
-        c.force(1e-3, q, v)
-        n0 = c.n_solves
-        _, Jq, Jv = c.jacobian(1e-3, q, v)
-        n_sep = c.n_solves - n0
-        c.force(1e-3, q, v)
-        n0 = c.n_solves
-        model.newton_rate = lam
-        try:
-            _, Cq, Cv = c.jacobian(1e-3, q, v)
-        finally:
-            model.newton_rate = None
-        n = c.n_solves - n0
+    Jq, Jv, Cq, Cv, n_sep, n = both_jacobians(mbs, it["model"], tb["bearing"].coupling,
+                                              1e-3, q, v, lam)
     ref = Jq + lam * Jv
     assert np.abs(Cq - ref).max() < 5e-3 * np.abs(ref).max()
     assert not Cv.any()

@@ -235,22 +235,10 @@ def test_newton_direction_columns_give_newtons_combination_in_half_the_solves(la
     df/dq_t zero, and it must take 4 film solves fewer (4 columns instead of 8). lambda (1/s): a slow
     rate where the stiffness part dominates, and gamma / (beta h) of a generalized-alpha
     step of 5e-5 s (damping part ~100 times the stiffness part)."""
-    from exudyn_hydro.elements import _coupling as CP
+    from newton_columns import both_jacobians
     mbs, model, c, t = _element_after_steps()
     q, v = model.coordinates()
-    with CP.held_differences(mbs):
-        c.force(t, q, v)
-        n0 = c.n_solves
-        _, Jq, Jv = c.jacobian(t, q, v)             # separate columns
-        n_sep = c.n_solves - n0
-        c.force(t, q, v)
-        n0 = c.n_solves
-        model.newton_rate = lam
-        try:
-            _, Cq, Cv = c.jacobian(t, q, v)
-        finally:
-            model.newton_rate = None
-        n = c.n_solves - n0
+    Jq, Jv, Cq, Cv, n_sep, n = both_jacobians(mbs, model, c, t, q, v, lam)
     ref = Jq + lam * Jv
     assert np.abs(Cq - ref).max() < 5e-3 * np.abs(ref).max()
     assert not Cv.any()
