@@ -208,6 +208,9 @@ class JournalFilm(FilmHistory):
         self.theta = (np.arange(n1) + 0.5) * 2 * math.pi / n1   #: cell-centre angles (rad)
         self.z = -0.5 * L + (np.arange(n2) + 0.5) * L / n2      #: cell-centre axial positions (m)
         self._geo = geometry.vector(self.h_floor)
+        # the lobed bore's profile at the grid's angles, for the bore angle in [4, 0]
+        # (NaN: none yet; journal_gap.bore_profile)
+        self._prof = np.full((5, n1), np.nan)
         T0 = lubricant.T0 if temperature is None else float(temperature)
         self._T = np.full((n1, n2), T0)
         self._eta = np.empty((n1, n2))
@@ -292,7 +295,7 @@ class JournalFilm(FilmHistory):
         g1, g2 = f1.copy(), f2.copy()
         journal_coefficients(np.zeros(11), self._geo, self._prm[0], self._fl1, self._fl2,
                              g1, np.zeros_like(f1), g2, np.zeros_like(f2), f1.copy(),
-                             f1.copy(), f1.copy())
+                             f1.copy(), f1.copy(), self._prof)
         if not self._open[0]:
             g2[:, 0] = 0.0
         if not self._open[1]:
@@ -335,7 +338,7 @@ class JournalFilm(FilmHistory):
                      self._p_acc, self._F_acc, self._fixed, self._pfix, self._pb_lo, self._pb_hi,
                      self._g1, self._c1, self._g2, self._c2, self._a, self._h, self._hdot,
                      self._mask, self._w1, self._w2, self._stats, self._supply_out, self.out,
-                     self._open[0], self._open[1], *self._mg)
+                     self._open[0], self._open[1], self._prof, *self._mg)
         self._check_status(kin)
         return self.out
 

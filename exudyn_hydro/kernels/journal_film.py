@@ -39,18 +39,20 @@ OUT_SIZE = 18
 @jit
 def journal_step(kin, geo, prm, eta, fl1, fl2, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                  g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, out,
-                 open_lo, open_hi, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R, bsrc,
-                 sb, sc, sw, sv, sch, dw, p_prev, ext):
+                 open_lo, open_hi, prof, m1, m2, off, first, ratio, A, wl, wm, Li, Si, Lj, R,
+                 bsrc, sb, sc, sw, sv, sch, dw, p_prev, ext):
     """Solve the film for the kinematics ``kin``; loads and diagnostics into ``out``.
 
     eta: cell viscosity (Pa s); fl1, fl2: its face fluidities (journal_gap.face_fluidity).
     open_lo / open_hi: the j = 0 / j = n2 edge is open to pb_lo / pb_hi, else sealed.
+    prof (5, n1): the lobed bore's profile kept between solves (journal_gap.bore_profile).
     """
     for k in range(kin.shape[0]):
         if not math.isfinite(kin[k]):
             out[OUT_STATUS] = -1.0
             return
-    hmin = journal_coefficients(kin, geo, prm[0], fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
+    hmin = journal_coefficients(kin, geo, prm[0], fl1, fl2, g1, c1, g2, c2, a_st, h, hdot,
+                                prof)
     flows = w1[0, :5]
     solve_film(prm, open_lo, open_hi, T, p, F, dF, p_acc, F_acc, fixed, pfix, pb_lo, pb_hi,
                g1, c1, g2, c2, a_st, h, hdot, mask, w1, w2, stats, supply_out, flows,

@@ -93,23 +93,47 @@ def face_fluidity(eta, fl1, fl2):
 
 
 @jit
-def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot):
+def bore_profile(phi_b, geo, prof):
+    """The lobed bore's clearance at the grid's angles for the bore angle phi_b (rad):
+    prof[0, i], prof[1, i] <- c (m), dc/dtheta (m/rad) at the centre of angle i, prof[2, i],
+    prof[3, i] <- c just before and just after its face i - 1/2 (m); prof[4, 0] <- phi_b,
+    the angle they hold (journal_coefficients reuses them while the bore has not turned).
+    """
+    n1 = prof.shape[1]
+    dth = TWO_PI / n1
+    side = 1e-9 * dth
+    c_l = geo[2]
+    e_p = geo[3]
+    n_lobes = int(geo[4])
+    th_s = geo[5]
+    alpha = geo[6]
+    for i in range(n1):
+        th_c = (i + 0.5) * dth
+        th_f = i * dth
+        prof[0, i], prof[1, i] = bore_clearance(th_c - phi_b, c_l, e_p, n_lobes, th_s,
+                                                alpha)
+        prof[2, i], _ = bore_clearance(th_f - side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
+        prof[3, i], _ = bore_clearance(th_f + side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
+    prof[4, 0] = phi_b
+
+
+@jit
+def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot, prof):
     """Fill the face coefficients of reynolds.py for a journal film.
 
     fl1, fl2: face fluidities (1/(Pa s), face_fluidity), rho density (kg/m^3). Returns the
     smallest gap (m) over cell centres and faces, negative where the surfaces overlap; the
     film itself is limited to h >= h_floor = geo[7]. The bore profile is evaluated once per
     angle, on both sides of every circumferential face, so that the steps between lobes
-    are treated by _step_face.
+    are treated by _step_face; a lobed profile is kept in prof (5, n1) (bore_profile) and
+    evaluated again only when the bore angle kin[10] has changed (three profile
+    evaluations per angle were half a lobed film's assembly: 11.6 against 5.2 us on 64x16).
     """
     n1, n2 = h.shape
     R = geo[0]
     L = geo[1]
     c_l = geo[2]
     e_p = geo[3]
-    n_lobes = int(geo[4])
-    th_s = geo[5]
-    alpha = geo[6]
     hf = geo[7]
     dth = TWO_PI / n1
     dz = L / n2
@@ -117,7 +141,6 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
     u_mean = 0.5 * R * (kin[8] + kin[9])
     phi_b = kin[10]
     om_b = kin[9]
-    side = 1e-9 * dth
     hmin = 1e300
     # constant factors of the face coefficients (hoisted: without fastmath the compiler
     # keeps every division of a written-out product)
@@ -136,6 +159,8 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
     cd = math.cos(dth)
     sd = math.sin(dth)
     cf = sf = cc = sc = 0.0              # set at i = 0
+    if lobed and not prof[4, 0] == phi_b:
+        bore_profile(phi_b, geo, prof)
     for i in range(n1):
         th_c = (i + 0.5) * dth
         th_f = i * dth
@@ -147,9 +172,15 @@ def journal_coefficients(kin, geo, rho, fl1, fl2, g1, c1, g2, c2, a_st, h, hdot)
         else:
             cc, sc = cc * cd - sc * sd, sc * cd + cc * sd
             cf, sf = cf * cd - sf * sd, sf * cd + cf * sd
-        clc, dclc = bore_clearance(th_c - phi_b, c_l, e_p, n_lobes, th_s, alpha)
-        clm, _ = bore_clearance(th_f - side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
-        clp, _ = bore_clearance(th_f + side - phi_b, c_l, e_p, n_lobes, th_s, alpha)
+        if lobed:
+            clc = prof[0, i]
+            dclc = prof[1, i]
+            clm = prof[2, i]
+            clp = prof[3, i]
+        else:
+            clc = c_l
+            dclc = 0.0
+            clm = clp = c_l
         hd0 = -om_b * dclc - kin[4] * cc - kin[5] * sc
         hd1 = -kin[7] * cc + kin[6] * sc          # d(hdot)/dz
         h0 = clc - kin[0] * cc - kin[1] * sc      # centre-line gap and its slope along z
