@@ -353,6 +353,22 @@ class Coupling:
             return None
         return getattr(self.model, "newton_rate", None)
 
+    def _position_rate_columns(self, t, dt, k0, f0, pos_steps, rate_steps):
+        """Load derivatives (Dx, Dv) with respect to the n position entries 0 .. n-1 of the
+        kinematics (steps pos_steps) and their rates n .. 2n-1 (steps rate_steps): separate
+        columns, or inside Newton's request (``_newton_rate``) the n columns along
+        Newton's directions as Dx, whose rate parts take the steps rate_steps, and Dv
+        zero (NEWTON_DIRECTION_DIFFERENCES)."""
+        n = len(pos_steps)
+        rate = self._newton_rate()
+        if rate is None:
+            D = self._differences(t, dt, k0, f0, range(2 * n),
+                                  tuple(pos_steps) + tuple(rate_steps))
+            return D[:, :n], D[:, n:]
+        D = self._differences(t, dt, k0, f0, range(n), [h / rate for h in rate_steps],
+                              rate, n)
+        return D, np.zeros_like(D)
+
     def _differences(self, t, dt, k0, f0, index, steps, rate=None, n_pos=0):
         """Finite-difference columns of the loads (``self._loads``) with respect to the
         kinematics entries ``index`` (steps ``steps``) about ``k0``: forward from ``f0``,
@@ -763,19 +779,10 @@ class JournalCoupling(JournalFilmLoads, Coupling):
         hx = POSITION_STEP * c
         v = max(math.hypot(k0[4], k0[5]), hl * math.hypot(k0[6], k0[7]))
         hv = VELOCITY_STEP * max(v, VELOCITY_FLOOR)
-        rate = self._newton_rate()
-        if rate is None:
-            D = self._differences(t, dt, k0, f0, range(8),
-                                  (hx, hx, hx / hl, hx / hl, hv, hv, hv / hl, hv / hl))
-            Jq = self.B @ D[:, :4] @ self.A
-            Jv = self.B @ D[:, 4:] @ self.A
-        else:
-            # along Newton's directions, the rate steps as in the separate columns
-            hr = hv / rate
-            D = self._differences(t, dt, k0, f0, range(4), (hr, hr, hr / hl, hr / hl),
-                                  rate, 4)
-            Jq = self.B @ D @ self.A
-            Jv = np.zeros_like(Jq)
+        Dx, Dv = self._position_rate_columns(t, dt, k0, f0, (hx, hx, hx / hl, hx / hl),
+                                             (hv, hv, hv / hl, hv / hl))
+        Jq = self.B @ Dx @ self.A
+        Jv = self.B @ Dv @ self.A
         for s, ik in ((self._sj, 8), (self._sb, 9)):
             if s >= 0:
                 hs = SPIN_STEP * max(abs(k0[ik]), SPIN_FLOOR)
@@ -873,15 +880,10 @@ class ThrustCoupling(ThrustFilmLoads, Coupling):
         s, r = self._scale
         hx = POSITION_STEP * s
         hv = VELOCITY_STEP * max(abs(k0[3]), VELOCITY_FLOOR)
-        rate = self._newton_rate()
+        Dx, Dv = self._position_rate_columns(t, dt, k0, f0, (hx, hx / r, hx / r),
+                                             (hv, hv / r, hv / r))
         self._last_is_base = False
-        if rate is None:
-            D = self._differences(t, dt, k0, f0, range(6),
-                                  (hx, hx / r, hx / r, hv, hv / r, hv / r))
-            return self.dofs, D[:, :3], D[:, 3:]
-        hr = hv / rate      # along Newton's directions (see JournalCoupling.jacobian)
-        D = self._differences(t, dt, k0, f0, range(3), (hr, hr / r, hr / r), rate, 3)
-        return self.dofs, D, np.zeros_like(D)
+        return self.dofs, Dx, Dv
 
     def outputs(self):
         o = self.bearing.out

@@ -235,11 +235,6 @@ class RotorModel:
         sp = self.speed_profile
         if self._const and not self._forces:
             return self._zeros
-        # Newton's ratio of rate to position increments (1/s): the bearings' Jacobians
-        # inside time integration differentiate along it (elements._coupling,
-        # NEWTON_DIRECTION_DIFFERENCES, only inside held_differences, so not in a
-        # linearisation); None where a factor is zero
-        self.newton_rate = fODE2_t / fODE2 if fODE2 > 0.0 and fODE2_t > 0.0 else None
         if self._const:
             J = np.zeros((self.n_dof, self.n_dof))
         else:
@@ -250,13 +245,18 @@ class RotorModel:
             J = (fODE2 * dom + fODE2_t * om) * self.G
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
+            # Newton's ratio of rate to position increments (1/s), for this request only:
+            # the bearings' Jacobians inside time integration differentiate along it
+            # (elements._coupling, NEWTON_DIRECTION_DIFFERENCES, only inside
+            # held_differences, so not in a linearisation); None where a factor is zero
+            self.newton_rate = fODE2_t / fODE2 if fODE2 > 0.0 and fODE2_t > 0.0 else None
             try:
                 for res in self.hooks.run(self._jacobian_hooks, self._safe, t, q, q_t):
                     if res is None:
                         continue
                     _add_hook_jacobian(J, *res, fODE2, fODE2_t)
             finally:
-                self.newton_rate = None     # only for this request
+                self.newton_rate = None
         return J
 
     def pre_step(self, mbs, t):
