@@ -98,3 +98,101 @@ def test_add_into_must_be_callable():
     it = CreateRotor(mbs, Rotor.uniform(0.3, 3, ShaftSection(0.02)), ConstantSpeed(100.0))
     with pytest.raises(ValueError, match="addInto must be None or callable"):
         it["model"].add_force(lambda t, q, v: (np.array([0]), np.array([0.0])), addInto=3)
+
+
+@two_cores
+def test_thread_safe_hooks_run_at_the_same_time_on_two_threads():
+    # hook 0 waits until hook 1 has started: on one thread, or if the worker never took
+    # a hook, it would time out
+    r = HookRunner(2)
+    started = threading.Event()
+    idents = {}
+
+    def first():
+        idents[0] = threading.get_ident()
+        return started.wait(timeout=10.0)
+
+    def second():
+        idents[1] = threading.get_ident()
+        started.set()
+        return True
+    for _ in range(3):
+        started.clear()
+        assert r.run([first, second], [True, True]) == [True, True]
+        assert idents[0] != idents[1]
+
+
+@two_cores
+def test_a_worker_that_fell_asleep_takes_the_next_call():
+    # after SPIN_PAUSES passes without a job the worker sleeps on its condition variable;
+    # the next call must wake it (not wait for it forever, not lose the job)
+    from exudyn_hydro.elements import _threads as T
+    r = HookRunner(2)
+    gate = threading.Event()
+
+    def first():
+        return gate.wait(timeout=10.0)
+
+    def second():
+        gate.set()
+        return 2
+    assert r.run([first, second], [True, True]) == [True, 2]
+    w = T._pool[0]
+    for _ in range(200):            # ~2.5 ms of passes, then asleep
+        if w._asleep:
+            break
+        __import__("time").sleep(0.01)
+    assert w._asleep
+    gate.clear()
+    result = []
+    caller = threading.Thread(target=lambda: result.append(r.run([first, second],
+                                                                 [True, True])),
+                              daemon=True)
+    caller.start()
+    caller.join(timeout=20.0)       # a lost wake-up would hang the call: fail instead
+    assert result == [[True, 2]]
+
+
+def test_default_threads_follow_the_environment_and_the_usable_cpus(monkeypatch):
+    from exudyn_hydro.elements import _threads as T
+    monkeypatch.delenv("EXUDYN_HYDRO_THREADS", raising=False)
+    monkeypatch.setattr(T, "usable_cpus", lambda: 1)
+    assert HookRunner().threads == 1
+    monkeypatch.setattr(T, "usable_cpus", lambda: 64)
+    assert HookRunner().threads == T.DEFAULT_THREADS
+    monkeypatch.setenv("EXUDYN_HYDRO_THREADS", "1")
+    assert HookRunner().threads == 1
+    monkeypatch.setenv("EXUDYN_HYDRO_THREADS", "zero")
+    with pytest.raises(ValueError, match="EXUDYN_HYDRO_THREADS must be an integer in"):
+        HookRunner()
+
+
+@two_cores
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")
+def test_a_forked_child_starts_its_own_workers():
+    import os
+    r = HookRunner(2)
+    assert r.run([lambda: 1, lambda: 2], [True, True]) == [1, 2]     # workers started
+    pid = os.fork()
+    if pid == 0:        # the child: the parent's workers do not exist here
+        code = 1
+        try:
+            code = 0 if r.run([lambda: 3, lambda: 4], [True, True]) == [3, 4] else 1
+        finally:
+            os._exit(code)
+    _, status = os.waitpid(pid, 0)
+    assert os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0
+
+
+def test_spin_sees_another_threads_write_and_gives_up_after_its_passes():
+    from exudyn_hydro._spin import spin
+    flags = np.zeros(2, np.int64)
+    assert not spin(flags, 0, 1, 1000)          # nothing written: gives up
+    flags[1] = 7
+    assert spin(flags, 1, 7, 1) and spin(flags, 1, 5, 1) and not spin(flags, 1, 8, 10)
+    # a write from another thread while the loop runs (a load hoisted out of the loop
+    # would never see it, and the call would return False after its passes)
+    t = threading.Timer(0.05, lambda: flags.__setitem__(0, 3))
+    t.start()
+    assert spin(flags, 0, 3, 10 ** 9)           # ~25 s of passes at most
+    t.join()

@@ -3,33 +3,55 @@
 The film kernels are numba functions compiled with ``nogil=True``: while one runs, the
 interpreter is free, so the films of one rotor (four journal films and a thrust bearing on
 a semi-floating-ring turbocharger) can be solved concurrently. Only hooks registered as
-thread-safe are split; each owns its film workspace, so the results are the same bit for
-bit as on one thread, whatever the split. Other hooks run on the calling thread, in
-registration order.
+thread-safe are shared out; each owns its film workspace, so the results are the same bit
+for bit as on one thread, whatever thread solves which. Other hooks run on the calling
+thread, in registration order.
 
-Measured on the 2-vCPU machines of this project (``scripts/bench_bearings.py --threads``):
-the two vCPUs share one core's floating-point units (an L1-resident SIMD loop runs 1.25x
-faster on two threads, a latency-bound one 1.7x), and two concurrent film solves each take
-~1.5x as long as one alone; the Jeffcott bench ran 4.5 -> 3.0 ms per step (median;
-mean 4.5 -> 3.5), the semi-floating-ring bench anywhere from 0.8x to 1.15x. Hence the
-default of one thread; on machines with real cores set ``RotorModel.hooks.threads`` or the
-environment variable ``EXUDYN_HYDRO_THREADS``.
+The hand-over decides whether a second thread pays: a call of the rotor's force function
+solves its films in 0.1-1 ms, two or three times per time step. A ``concurrent.futures``
+pool wakes its sleeping worker through the kernel on every call, and the caller sleeps in
+turn until the result is there; on this project's 2-vCPU virtual machines that cost 45-57
+us per call (two 23 us numba kernels on two threads: 80 us, against 47 us on one), which
+ate the smaller rotors' gain (Jeffcott bench, two films: slower on two threads). Here a
+worker stays awake between calls instead: it waits for its next job in a numba loop that
+releases the interpreter (``exudyn_hydro._spin``), the caller waits for the workers the
+same way, and a job is handed over by writing a sequence number into a shared array:
+~7 us a call (the same kernels: 29 us); two 64x16 journal-film solves ran in 636 us
+concurrently against 1228 us one after the other. The threads take the hooks one by one
+from a common queue, costliest first (by their smoothed times), so that a thread the host
+slows down solves fewer of them. A worker that finds no job for ``SPIN_PAUSES`` passes
+(~2.5 ms) sleeps on a condition variable, so that threads do not spin between runs; the
+next call wakes it the slow way.
 """
 from __future__ import annotations
 
+import atexit
+import collections
 import numbers
 import os
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from .._spin import spin
 
 #: Threads that evaluate thread-safe hooks (the calling one included) unless
-#: ``EXUDYN_HYDRO_THREADS`` says otherwise.
-DEFAULT_THREADS = 1
+#: ``EXUDYN_HYDRO_THREADS`` says otherwise, at most the CPUs the process may use. Two:
+#: measured on 2-vCPU machines only (scripts/bench_bearings.py, README "Session 22");
+#: set ``RotorModel.hooks.threads`` for more on larger ones, and 1 for processes that
+#: share the CPUs with others (parallel parameter studies: each worker thread waits for
+#: its jobs awake, see the module docstring).
+DEFAULT_THREADS = 2
+#: Passes of a waiting thread's loop (``_spin.spin``, ~25 ns each here) before a worker
+#: sleeps, or the caller checks for a worker that died.
+SPIN_PAUSES = 100000
 
-_pool = None
-_pool_size = 0
+_pool = []                  # the process's workers, shared by all runners
 _pool_lock = threading.Lock()
+#: held while a run uses the workers: a second run at the same time (another rotor
+#: solved on another thread) solves its hooks on its own thread instead
+_run_lock = threading.Lock()
 
 
 def _check_threads(n, name="threads"):
@@ -46,30 +68,126 @@ def _check_threads(n, name="threads"):
     return k
 
 
+def usable_cpus():
+    """CPUs this process may run on (its affinity mask where the platform has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def default_threads():
-    """Hook threads from ``EXUDYN_HYDRO_THREADS``, else DEFAULT_THREADS."""
+    """Hook threads from ``EXUDYN_HYDRO_THREADS``, else DEFAULT_THREADS capped at
+    ``usable_cpus()``."""
     v = os.environ.get("EXUDYN_HYDRO_THREADS")
     if v is None:
-        return DEFAULT_THREADS
+        return max(1, min(DEFAULT_THREADS, usable_cpus()))
     return _check_threads(v, "EXUDYN_HYDRO_THREADS")
 
 
+class _Worker:
+    """One thread that runs the jobs handed to it: ``post(fn)`` then ``wait()``.
+
+    flags[0]: the last job posted, flags[1]: the last job finished (sequence numbers).
+    The worker waits for a job in the numba wait loop, then asleep on ``_cv``; ``post``
+    notifies it when it sleeps. (The worker sets ``_asleep`` before it reads flags[0]
+    under the lock, the poster writes flags[0] before it reads ``_asleep``: one of the
+    two sees the other's write, so no job is missed.)"""
+
+    def __init__(self):
+        self.flags = np.zeros(2, np.int64)
+        self._job = None
+        self._error = None
+        self._asleep = False
+        self._stop = False
+        self._cv = threading.Condition()
+        spin(self.flags, 0, 0, 1)       # compiled (or loaded) here, not inside a step
+        self._thread = threading.Thread(target=self._loop, name="exudyn_hydro-hooks",
+                                        daemon=True)
+        self._thread.start()
+
+    def _loop(self):
+        flags = self.flags
+        seen = 0
+        while True:
+            target = seen + 1
+            if not spin(flags, 0, target, SPIN_PAUSES):
+                with self._cv:
+                    self._asleep = True
+                    while flags[0] < target and not self._stop:
+                        self._cv.wait()
+                    self._asleep = False
+            if self._stop:
+                return
+            seen = target
+            try:
+                self._job()
+            except BaseException as e:      # re-raised on the caller's thread
+                self._error = e
+            finally:
+                self._job = None
+                flags[1] = target
+
+    def post(self, fn):
+        self._error = None
+        self._job = fn
+        self.flags[0] += 1
+        if self._asleep:
+            with self._cv:
+                self._cv.notify()
+
+    def wait(self):
+        """Until the posted job is done; re-raises its exception."""
+        flags = self.flags
+        target = flags[0]
+        while not spin(flags, 1, target, SPIN_PAUSES):
+            if not self._thread.is_alive():
+                raise RuntimeError("exudyn_hydro: a hook thread ended unexpectedly")
+        err, self._error = self._error, None
+        if err is not None:
+            raise err
+
+    def stop(self):
+        with self._cv:
+            self._stop = True
+            self.flags[0] += 1          # ends a wait loop at once
+            self._cv.notify()
+        self._thread.join(timeout=1.0)
+
+
 def _workers(n):
-    """The shared pool, with at least n workers."""
-    global _pool, _pool_size
+    """n started workers (shared by all runners of the process)."""
     with _pool_lock:
-        if _pool_size < n:
-            if _pool is not None:
-                _pool.shutdown(wait=True)
-            _pool = ThreadPoolExecutor(max_workers=n, thread_name_prefix="exudyn_hydro")
-            _pool_size = n
-        return _pool
+        while len(_pool) < n:
+            _pool.append(_Worker())
+        return _pool[:n]
+
+
+def _forget_workers():
+    # a forked child has none of the parent's threads: it starts its own when it needs them
+    global _run_lock, _pool_lock
+    del _pool[:]
+    _run_lock = threading.Lock()
+    _pool_lock = threading.Lock()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_forget_workers)
+
+
+@atexit.register
+def _stop_workers():
+    # stop the wait loops before the interpreter frees what they read
+    with _pool_lock:
+        for w in _pool:
+            w.stop()
+        del _pool[:]
 
 
 class HookRunner:
-    """Calls a list of hooks with the same arguments; the thread-safe ones are split over
-    ``threads`` threads by their measured cost (s, smoothed), the rest run on the calling
-    thread."""
+    """Calls a list of hooks with the same arguments; the thread-safe ones are shared out
+    over ``threads`` threads from a queue ordered by their measured cost (s, smoothed),
+    the rest run on the calling thread."""
 
     def __init__(self, threads=None):
         self.threads = default_threads() if threads is None else threads
@@ -92,34 +210,53 @@ class HookRunner:
         out = [None] * n
         n_safe = sum(1 for s in safe if s)
         nt = min(self._threads, n_safe)
-        if nt < 2:
+        if nt < 2 or not _run_lock.acquire(blocking=False):
+            # (one thread, or another rotor's run holds the workers)
             for k in range(n):
                 out[k] = hooks[k](*args)
             return out
-        cost = self._cost
-        # greedy split of the thread-safe hooks, costliest first, onto the lightest thread
-        bins = [[] for _ in range(nt)]
-        load = [0.0] * nt
-        for k in sorted((k for k in range(n) if safe[k]), key=lambda k: -cost[k]):
-            b = load.index(min(load))
-            bins[b].append(k)
-            load[b] += cost[k]
+        lock = _run_lock
+        try:
+            return self._shared(hooks, safe, args, out, nt)
+        finally:
+            lock.release()
 
-        def work(ks):
-            for k in ks:
+    def _shared(self, hooks, safe, args, out, nt):
+        n = len(hooks)
+        cost = self._cost
+        # a common queue, costliest first: each thread takes the next hook when it is free
+        queue = collections.deque(sorted((k for k in range(n) if safe[k]),
+                                         key=lambda k: -cost[k]))
+
+        def work():
+            while True:
+                try:
+                    k = queue.popleft()     # atomic: no two threads get the same hook
+                except IndexError:
+                    return
                 t0 = time.perf_counter()
                 out[k] = hooks[k](*args)
                 dt = time.perf_counter() - t0
                 cost[k] = dt if cost[k] == 0.0 else 0.7 * cost[k] + 0.3 * dt
 
-        pool = _workers(nt - 1)
-        futures = [pool.submit(work, ks) for ks in bins[1:]]
+        workers = _workers(nt - 1)
+        for w in workers:
+            w.post(work)
+        errors = []
         try:
-            work(bins[0])
+            work()
             for k in range(n):
                 if not safe[k]:
                     out[k] = hooks[k](*args)
+        except BaseException:
+            queue.clear()           # the workers stop after their current hook
+            raise
         finally:
-            for f in futures:
-                f.result()      # waits; re-raises a worker's exception
+            for w in workers:       # waits for every worker, then re-raises
+                try:
+                    w.wait()
+                except BaseException as e:
+                    errors.append(e)
+        if errors:
+            raise errors[0]
         return out
