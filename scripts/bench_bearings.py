@@ -149,7 +149,8 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
                 "film_time": sum(b.film_time for b in bs),
                 "film_cpu": sum(b.film_cpu for b in bs),
                 "force": model.force_calls, "jac": model.jacobian_calls,
-                "clock": time.perf_counter(), "cpu": time.process_time()}
+                "clock": time.perf_counter(), "cpu": time.process_time(),
+                "serial": model.hooks.serial_calls, "threaded": model.hooks.threaded_calls}
 
     def post(mbs_, t):
         stamps.append(time.perf_counter())
@@ -184,6 +185,11 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
             "film_share_wall": (end["film_time"] - snap["film_time"]) / wall,
             "cpu_us_per_step": (end["cpu"] - snap["cpu"]) / n * 1e6,
             "threads": model.hooks.threads,
+            # calls of the timed steps that the runner solved on one thread because its
+            # workers started late (elements._threads.LATE_START: a busy host)
+            "late_fallback_calls": end["serial"] - snap["serial"],
+            "threaded_calls": end["threaded"] - snap["threaded"],
+            "calls": (end["force"] - snap["force"]) + (end["jac"] - snap["jac"]),
             "force_calls_per_step": (end["force"] - snap["force"]) / n,
             "jacobian_calls": end["jac"] - snap["jac"],
             "jacobians_per_step": (end["jac"] - snap["jac"]) / n, "steps": n,
@@ -208,8 +214,8 @@ def main():
     ap.add_argument("--film-tol", type=float, default=None,
                     help="filmTolerance of the bearings (default: ONLINE_FILM_TOLERANCE)")
     ap.add_argument("--threads", type=int, choices=(1, 2), default=None,
-                    help="threads that solve the films (default: RotorModel.hooks, 2 on "
-                         "2+ cores)")
+                    help="threads that solve the films (default: RotorModel.hooks, 2 where "
+                         "the process may use 2 CPUs)")
     ap.add_argument("--reference", action="store_true",
                     help="also run each case with every film solve at 1e-10 from the "
                          "accepted history and Newton to 1e-9 N, and print the largest "
@@ -279,7 +285,11 @@ def main():
               f"({r['film_evaluations_per_step_per_film']:.2f} per film, {r['films']} films, "
               f"{r['film_iterations_per_evaluation']:.2f} iterations each), "
               f"film share {100 * r['film_share']:.0f} % of CPU, "
-              f"{100 * r['film_share_wall']:.0f} % of wall ({r['threads']} threads, "
+              f"{100 * r['film_share_wall']:.0f} % of wall ({r['threads']} threads"
+              + (f" [{r['threaded_calls']} of {r['calls']} calls shared"
+                 + (f", {r['late_fallback_calls']} on one: workers late"
+                    if r['late_fallback_calls'] else "") + "]"
+                 if r['threads'] > 1 else "") + ", "
               f"CPU {r['cpu_us_per_step']:.0f} us/step), "
               f"{r['force_calls_per_step']:.2f} force calls/step, "
               f"{r['jacobians_per_step']:.3f} Jacobians/step ({r['jacobian_calls']}), "

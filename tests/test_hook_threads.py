@@ -50,6 +50,7 @@ def _sfr_run(threads, steps=40):
                                       initialRingPosition=(0.0, -go.clearance),
                                       name=f"sfr{st}")
     it["model"].hooks.threads = threads
+    it["model"].hooks.min_work = 0.0     # every call on the workers, however light
     mbs.Assemble()
     assert SolveRotor(mbs, RotorSimulationSettings(steps * 2e-5, 2e-5))
     q, v = it["model"].coordinates()
@@ -68,7 +69,7 @@ def test_two_threads_give_the_same_run_bit_for_bit():
 
 @two_cores
 def test_worker_exception_reaches_the_caller_and_order_is_kept():
-    r = HookRunner(2)
+    r = HookRunner(2, min_work=0.0)
     seen = []
 
     def ok(k):
@@ -104,7 +105,7 @@ def test_add_into_must_be_callable():
 def test_thread_safe_hooks_run_at_the_same_time_on_two_threads():
     # hook 0 waits until hook 1 has started: on one thread, or if the worker never took
     # a hook, it would time out
-    r = HookRunner(2)
+    r = HookRunner(2, min_work=0.0)
     started = threading.Event()
     idents = {}
 
@@ -127,7 +128,7 @@ def test_a_worker_that_fell_asleep_takes_the_next_call():
     # after SPIN_PAUSES passes without a job the worker sleeps on its condition variable;
     # the next call must wake it (not wait for it forever, not lose the job)
     from exudyn_hydro.elements import _threads as T
-    r = HookRunner(2)
+    r = HookRunner(2, min_work=0.0)
     gate = threading.Event()
 
     def first():
@@ -138,7 +139,7 @@ def test_a_worker_that_fell_asleep_takes_the_next_call():
         return 2
     assert r.run([first, second], [True, True]) == [True, 2]
     w = T._pool[0]
-    for _ in range(200):            # ~2.5 ms of passes, then asleep
+    for _ in range(200):            # ~0.3 ms of passes, then asleep
         if w._asleep:
             break
         __import__("time").sleep(0.01)
@@ -171,7 +172,7 @@ def test_default_threads_follow_the_environment_and_the_usable_cpus(monkeypatch)
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")
 def test_a_forked_child_starts_its_own_workers():
     import os
-    r = HookRunner(2)
+    r = HookRunner(2, min_work=0.0)
     assert r.run([lambda: 1, lambda: 2], [True, True]) == [1, 2]     # workers started
     pid = os.fork()
     if pid == 0:        # the child: the parent's workers do not exist here
@@ -196,3 +197,25 @@ def test_spin_sees_another_threads_write_and_gives_up_after_its_passes():
     t.start()
     assert spin(flags, 0, 3, 10 ** 9)           # ~25 s of passes at most
     t.join()
+
+
+@two_cores
+def test_light_calls_stay_on_the_calling_thread_and_heavy_ones_go_to_the_workers():
+    import time
+    r = HookRunner(2)
+    me = threading.get_ident()
+
+    def hook(seconds):
+        def f():
+            time.sleep(seconds)         # releases the interpreter, like a film kernel
+            return threading.get_ident()
+        return f
+    light = [hook(0.0), hook(0.0)]
+    for _ in range(5):
+        assert r.run(light, [True, True]) == [me, me]
+    heavy = [hook(2e-3), hook(2e-3)]    # 4 ms a call, above PARALLEL_MIN_WORK
+    assert r.run(heavy, [True, True]) == [me, me]       # first call: measured
+    seen = set()
+    for _ in range(5):
+        seen.update(r.run(heavy, [True, True]))
+    assert len(seen) == 2 and r.threaded_calls == 5

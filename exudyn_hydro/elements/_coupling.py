@@ -278,9 +278,9 @@ class Coupling:
 
     def _timed_solve(self, t, dt):
         # the thread's CPU clock is a system call (two per solve were ~6 % of the glue
-        # around the films): read only when films may run on several threads, where CPU
+        # around the films): read only while films run on several threads, where CPU
         # and wall times differ; on one thread the solve's wall time is its CPU time
-        threaded = self.model is not None and self.model.hooks.threads > 1
+        threaded = self.model is not None and self.model.hooks.sharing
         c0 = time.thread_time() if threaded else 0.0
         t0 = time.perf_counter()
         loose = self._tol_factor

@@ -20,7 +20,7 @@ same way, and a job is handed over by writing a sequence number into a shared ar
 concurrently against 1228 us one after the other. The threads take the hooks one by one
 from a common queue, costliest first (by their smoothed times), so that a thread the host
 slows down solves fewer of them. A worker that finds no job for ``SPIN_PAUSES`` passes
-(~2.5 ms) sleeps on a condition variable, so that threads do not spin between runs; the
+(~0.3 ms) sleeps on a condition variable, so that threads do not spin between runs; the
 next call wakes it the slow way.
 """
 from __future__ import annotations
@@ -44,8 +44,31 @@ from .._spin import spin
 #: its jobs awake, see the module docstring).
 DEFAULT_THREADS = 2
 #: Passes of a waiting thread's loop (``_spin.spin``, ~25 ns each here) before a worker
-#: sleeps, or the caller checks for a worker that died.
-SPIN_PAUSES = 100000
+#: sleeps, or the caller checks for a worker that died: ~0.3 ms, longer than the gaps
+#: between the force calls of a time step (Exudyn's Newton update, the post-step
+#: commits), short enough that a worker does not spin long after a lone Jacobian call
+#: (a spinning vCPU slows its sibling when the two share a core).
+SPIN_PAUSES = 12000
+#: A worker that starts its job more than LATE_START (s) after it was posted was not on a
+#: CPU: the host's CPUs are taken by other work (healthy hand-overs here: median 35 us,
+#: 99 % below 80 us; with one busy process beside the run, 22-40 % took over 1 ms, and
+#: the ring's step rose from 2.4 ms on one thread to 4.2-4.8 ms on two). When LATE_LIMIT
+#: of the last LATE_WINDOW threaded calls had a late start, the runner solves its hooks
+#: on the calling thread for the next ``backoff`` calls (LATE_BACKOFF, doubled each time
+#: it happens again, up to LATE_BACKOFF_MAX), then tries the workers again.
+LATE_START = 5e-4
+LATE_WINDOW = 32
+LATE_LIMIT = 4
+LATE_BACKOFF = 2000
+LATE_BACKOFF_MAX = 64000
+#: Smallest smoothed time (s) of a call's hooks on one thread for which the call goes to
+#: the workers. On this project's 2-vCPU hosts two threads sometimes run at half speed
+#: each for minutes (the vCPUs then share a core: interleaved runs of
+#: scripts/bench_bearings.py, half-Sommerfeld ring 1128-1182 against 892-894 us a step
+#: on one thread, ~0.3 ms of film work a call; in the other runs 752-816 us), while the
+#: two-phase ring, ~0.8 ms a call, gained in every run (mean 1671-2211 against
+#: 2368-2429 us). Lighter calls stay on one thread; a Jacobian's, 2-3 ms, go.
+PARALLEL_MIN_WORK = 5e-4
 
 _pool = []                  # the process's workers, shared by all runners
 _pool_lock = threading.Lock()
@@ -102,6 +125,7 @@ class _Worker:
         self._stop = False
         self._cv = threading.Condition()
         spin(self.flags, 0, 0, 1)       # compiled (or loaded) here, not inside a step
+        self.posted = self.started = 0.0
         self._thread = threading.Thread(target=self._loop, name="exudyn_hydro-hooks",
                                         daemon=True)
         self._thread.start()
@@ -120,6 +144,7 @@ class _Worker:
             if self._stop:
                 return
             seen = target
+            self.started = time.perf_counter()
             try:
                 self._job()
             except BaseException as e:      # re-raised on the caller's thread
@@ -129,6 +154,7 @@ class _Worker:
                 flags[1] = target
 
     def post(self, fn):
+        self.posted = time.perf_counter()
         self._error = None
         self._job = fn
         self.flags[0] += 1
@@ -187,11 +213,26 @@ def _stop_workers():
 class HookRunner:
     """Calls a list of hooks with the same arguments; the thread-safe ones are shared out
     over ``threads`` threads from a queue ordered by their measured cost (s, smoothed),
-    the rest run on the calling thread."""
+    the rest run on the calling thread.
 
-    def __init__(self, threads=None):
+    A call goes to the workers only when its list's hooks took ``min_work`` (s, smoothed
+    total; PARALLEL_MIN_WORK) or more: lighter calls do not gain enough to risk a host
+    whose two vCPUs slow each other down (see PARALLEL_MIN_WORK). Lists are told apart
+    by identity (the rotor's force hooks and its Jacobian hooks)."""
+
+    def __init__(self, threads=None, min_work=None):
         self.threads = default_threads() if threads is None else threads
-        self._cost = []
+        self.min_work = PARALLEL_MIN_WORK if min_work is None else float(min_work)
+        self._lists = {}            # id(hooks) -> [hook costs (s), total per call (s)]
+        self._late = collections.deque(maxlen=LATE_WINDOW)   # 1: a call with a late start
+        self._serial_left = 0       # calls left on the calling thread (see LATE_START)
+        self._backoff = LATE_BACKOFF
+        #: threaded calls, and calls solved on the calling thread because workers started
+        #: late (LATE_START), since the runner was made
+        self.threaded_calls = 0
+        self.serial_calls = 0
+        #: True while a call's hooks run on several threads
+        self.sharing = False
 
     @property
     def threads(self):
@@ -202,28 +243,63 @@ class HookRunner:
     def threads(self, n):
         self._threads = _check_threads(n)
 
+    def _entry(self, hooks):
+        e = self._lists.get(id(hooks))
+        if e is None or len(e[0]) != len(hooks):
+            if len(self._lists) > 64:       # lists made per call: forget the old ones
+                self._lists.clear()
+            e = self._lists[id(hooks)] = [[0.0] * len(hooks), 0.0]
+        return e
+
+    def wants_threads(self, hooks):
+        """True if the next call of ``hooks`` goes to the workers (else: call them on this
+        thread and report the time with ``note_serial``)."""
+        if self._threads < 2:
+            return False
+        if self._serial_left > 0:
+            self._serial_left -= 1
+            self.serial_calls += 1
+            return False
+        return self._entry(hooks)[1] >= self.min_work
+
+    def note_serial(self, hooks, seconds):
+        """The time (s) of a call of ``hooks`` made on the calling thread."""
+        e = self._entry(hooks)
+        e[1] = seconds if e[1] == 0.0 else 0.7 * e[1] + 0.3 * seconds
+
     def run(self, hooks, safe, *args):
         """[hook(*args) for hook in hooks]; ``safe[k]``: hook k may run on a worker."""
+        if not self.wants_threads(hooks):
+            t0 = time.perf_counter()
+            out = [hook(*args) for hook in hooks]
+            if self._threads > 1:
+                self.note_serial(hooks, time.perf_counter() - t0)
+            return out
+        return self.run_threaded(hooks, safe, *args)
+
+    def run_threaded(self, hooks, safe, *args):
+        """``run`` on the workers, whatever ``wants_threads`` says (still on this thread
+        if fewer than two hooks are thread-safe or another rotor's run holds the
+        workers)."""
         n = len(hooks)
-        while len(self._cost) < n:
-            self._cost.append(0.0)
         out = [None] * n
-        n_safe = sum(1 for s in safe if s)
-        nt = min(self._threads, n_safe)
+        nt = min(self._threads, sum(1 for s in safe if s))
         if nt < 2 or not _run_lock.acquire(blocking=False):
-            # (one thread, or another rotor's run holds the workers)
             for k in range(n):
                 out[k] = hooks[k](*args)
             return out
         lock = _run_lock
+        self.sharing = True
         try:
             return self._shared(hooks, safe, args, out, nt)
         finally:
+            self.sharing = False
             lock.release()
 
     def _shared(self, hooks, safe, args, out, nt):
         n = len(hooks)
-        cost = self._cost
+        entry = self._entry(hooks)
+        cost = entry[0]
         # a common queue, costliest first: each thread takes the next hook when it is free
         queue = collections.deque(sorted((k for k in range(n) if safe[k]),
                                          key=lambda k: -cost[k]))
@@ -259,4 +335,16 @@ class HookRunner:
                     errors.append(e)
         if errors:
             raise errors[0]
+        # the hooks' own times (concurrent ones: longer than alone when the two vCPUs
+        # slow each other down, which keeps a heavy list on the workers)
+        entry[1] = 0.7 * entry[1] + 0.3 * sum(cost[k] for k in range(n) if safe[k])
+        self.threaded_calls += 1
+        late = any(w.started - w.posted > LATE_START for w in workers)
+        self._late.append(1 if late else 0)
+        if late and sum(self._late) >= LATE_LIMIT:
+            self._serial_left = self._backoff
+            self._backoff = min(2 * self._backoff, LATE_BACKOFF_MAX)
+            self._late.clear()
+        elif len(self._late) == LATE_WINDOW and not any(self._late):
+            self._backoff = LATE_BACKOFF    # a healthy spell: the next back-off is short
         return out

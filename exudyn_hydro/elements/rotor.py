@@ -24,6 +24,7 @@ Units SI throughout; forces and moments act on the rotor.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import exudyn as exu
@@ -88,8 +89,9 @@ class RotorModel:
         self._force_pairs = []       # (force, addInto or None)
         self._safe = []              # per force: may run on a worker thread
         #: Evaluates the registered forces and Jacobians; the thread-safe ones (the
-        #: bearing elements' films) on ``hooks.threads`` threads (default 1, see
-        #: ``elements._threads``: on this project's 2-vCPU machines two gain little).
+        #: bearing elements' films) on ``hooks.threads`` threads when a call's films take
+        #: long enough (default 2 where the process may use two CPUs; see
+        #: ``elements._threads``).
         self.hooks = HookRunner()
         self._zeros = np.zeros((self.n_dof, self.n_dof))
         self._omega_jac = None       # Omega at the last Jacobian update
@@ -205,15 +207,26 @@ class RotorModel:
             q = np.asarray(q); q_t = np.asarray(q_t)
             hooks = self.hooks
             if hooks.threads == 1:
-                for hook, adder in self._force_pairs:
-                    if adder is None:
-                        _add_hook_forces(f, *hook(t, q, q_t))
-                    else:
-                        adder(t, q, q_t, om, f)
+                self._serial_forces(t, q, q_t, om, f)
+            elif not hooks.wants_threads(self._force_hooks):
+                # a light call (or late workers): on this thread, timed for the runner
+                t0 = time.perf_counter()
+                self._serial_forces(t, q, q_t, om, f)
+                hooks.note_serial(self._force_hooks, time.perf_counter() - t0)
             else:
-                for dofs, fh in hooks.run(self._force_hooks, self._safe, t, q, q_t):
+                for dofs, fh in hooks.run_threaded(self._force_hooks, self._safe, t, q,
+                                                   q_t):
                     _add_hook_forces(f, dofs, fh)
         return f
+
+    def _serial_forces(self, t, q, q_t, om, f):
+        """The registered forces into f on this thread, in registration order (the
+        elements' ``add_into`` where they have one)."""
+        for hook, adder in self._force_pairs:
+            if adder is None:
+                _add_hook_forces(f, *hook(t, q, q_t))
+            else:
+                adder(t, q, q_t, om, f)
 
     def _needs_force_function(self):
         return (not self._const) or bool(self._unbalances) or bool(self._forces)
