@@ -58,7 +58,7 @@ SPIN_PAUSES = 12000
 #: it happens again, up to LATE_BACKOFF_MAX), then tries the workers again.
 LATE_START = 5e-4
 LATE_WINDOW = 32
-LATE_LIMIT = 4
+LATE_LIMIT = 2
 LATE_BACKOFF = 2000
 LATE_BACKOFF_MAX = 64000
 #: Smallest smoothed time (s) of a call's hooks on one thread for which the call goes to
