@@ -51,24 +51,29 @@ DEFAULT_THREADS = 2
 SPIN_PAUSES = 12000
 #: A worker that starts its job more than LATE_START (s) after it was posted was not on a
 #: CPU: the host's CPUs are taken by other work (healthy hand-overs here: median 35 us,
-#: 99 % below 80 us; with one busy process beside the run, 22-40 % took over 1 ms, and
-#: the ring's step rose from 2.4 ms on one thread to 4.2-4.8 ms on two). When LATE_LIMIT
+#: 99 % below 80 us, 0.07 % over 1 ms; with one busy process beside the run, 22-40 % took
+#: over 1 ms, and the ring's step rose from 2.4 ms on one thread to 4.2-4.8 ms on two).
+#: (At 0.5 ms and two late calls the runner also fell back in spells when the host only
+#: ran slowly, where two threads still gained: ring 2193-2269 against 2387-2429 us.) When LATE_LIMIT
 #: of the last LATE_WINDOW threaded calls had a late start, the runner solves its hooks
 #: on the calling thread for the next ``backoff`` calls (LATE_BACKOFF, doubled each time
 #: it happens again, up to LATE_BACKOFF_MAX), then tries the workers again.
-LATE_START = 5e-4
+LATE_START = 1e-3
 LATE_WINDOW = 32
-LATE_LIMIT = 2
+LATE_LIMIT = 3
 LATE_BACKOFF = 2000
 LATE_BACKOFF_MAX = 64000
 #: Smallest smoothed time (s) of a call's hooks on one thread for which the call goes to
-#: the workers. On this project's 2-vCPU hosts two threads sometimes run at half speed
+#: the workers. Only calls made on one thread measure it (a shared call's hooks take
+#: longer when the vCPUs slow each other down, and would keep a light list shared): a
+#: shared list is called on one thread every PROBE_EVERY calls to renew it. On this project's 2-vCPU hosts two threads sometimes run at half speed
 #: each for minutes (the vCPUs then share a core: interleaved runs of
 #: scripts/bench_bearings.py, half-Sommerfeld ring 1128-1182 against 892-894 us a step
 #: on one thread, ~0.3 ms of film work a call; in the other runs 752-816 us), while the
 #: two-phase ring, ~0.8 ms a call, gained in every run (mean 1671-2211 against
 #: 2368-2429 us). Lighter calls stay on one thread; a Jacobian's, 2-3 ms, go.
 PARALLEL_MIN_WORK = 5e-4
+PROBE_EVERY = 64
 
 _pool = []                  # the process's workers, shared by all runners
 _pool_lock = threading.Lock()
@@ -216,14 +221,16 @@ class HookRunner:
     the rest run on the calling thread.
 
     A call goes to the workers only when its list's hooks took ``min_work`` (s, smoothed
-    total; PARALLEL_MIN_WORK) or more: lighter calls do not gain enough to risk a host
-    whose two vCPUs slow each other down (see PARALLEL_MIN_WORK). Lists are told apart
-    by identity (the rotor's force hooks and its Jacobian hooks)."""
+    total, measured on one thread; PARALLEL_MIN_WORK) or more: lighter calls do not gain
+    enough to risk a host whose two vCPUs slow each other down (see PARALLEL_MIN_WORK).
+    Lists are told apart by identity (the rotor's force hooks and its Jacobian hooks)."""
 
     def __init__(self, threads=None, min_work=None):
         self.threads = default_threads() if threads is None else threads
         self.min_work = PARALLEL_MIN_WORK if min_work is None else float(min_work)
-        self._lists = {}            # id(hooks) -> [hook costs (s), total per call (s)]
+        # id(hooks) -> [hook costs (s), total per call on one thread (s), shared calls
+        # since the last call on one thread]
+        self._lists = {}
         self._late = collections.deque(maxlen=LATE_WINDOW)   # 1: a call with a late start
         self._serial_left = 0       # calls left on the calling thread (see LATE_START)
         self._backoff = LATE_BACKOFF
@@ -248,7 +255,7 @@ class HookRunner:
         if e is None or len(e[0]) != len(hooks):
             if len(self._lists) > 64:       # lists made per call: forget the old ones
                 self._lists.clear()
-            e = self._lists[id(hooks)] = [[0.0] * len(hooks), 0.0]
+            e = self._lists[id(hooks)] = [[0.0] * len(hooks), 0.0, 0]
         return e
 
     def wants_threads(self, hooks):
@@ -260,7 +267,14 @@ class HookRunner:
             self._serial_left -= 1
             self.serial_calls += 1
             return False
-        return self._entry(hooks)[1] >= self.min_work
+        e = self._entry(hooks)
+        if e[1] < self.min_work:
+            return False
+        if e[2] >= PROBE_EVERY:             # renew the one-thread time now and then
+            e[2] = 0
+            return False
+        e[2] += 1
+        return True
 
     def note_serial(self, hooks, seconds):
         """The time (s) of a call of ``hooks`` made on the calling thread."""
@@ -335,9 +349,6 @@ class HookRunner:
                     errors.append(e)
         if errors:
             raise errors[0]
-        # the hooks' own times (concurrent ones: longer than alone when the two vCPUs
-        # slow each other down, which keeps a heavy list on the workers)
-        entry[1] = 0.7 * entry[1] + 0.3 * sum(cost[k] for k in range(n) if safe[k])
         self.threaded_calls += 1
         late = any(w.started - w.posted > LATE_START for w in workers)
         self._late.append(1 if late else 0)
