@@ -139,7 +139,7 @@ def test_a_worker_that_fell_asleep_takes_the_next_call():
         return 2
     assert r.run([first, second], [True, True]) == [True, 2]
     w = T._pool[0]
-    for _ in range(200):            # ~0.3 ms of passes, then asleep
+    for _ in range(200):            # ~0.5 ms of passes, then asleep
         if w._asleep:
             break
         __import__("time").sleep(0.01)

@@ -20,7 +20,7 @@ same way, and a job is handed over by writing a sequence number into a shared ar
 concurrently against 1228 us one after the other. The threads take the hooks one by one
 from a common queue, costliest first (by their smoothed times), so that a thread the host
 slows down solves fewer of them. A worker that finds no job for ``SPIN_PAUSES`` passes
-(~0.3 ms) sleeps on a condition variable, so that threads do not spin between runs; the
+(~0.5 ms) sleeps on a condition variable, so that threads do not spin between runs; the
 next call wakes it the slow way.
 """
 from __future__ import annotations
@@ -44,11 +44,11 @@ from .._spin import spin
 #: its jobs awake, see the module docstring).
 DEFAULT_THREADS = 2
 #: Passes of a waiting thread's loop (``_spin.spin``, ~25 ns each here) before a worker
-#: sleeps, or the caller checks for a worker that died: ~0.3 ms, longer than the gaps
+#: sleeps, or the caller checks for a worker that died: ~0.5 ms, longer than the gaps
 #: between the force calls of a time step (Exudyn's Newton update, the post-step
 #: commits), short enough that a worker does not spin long after a lone Jacobian call
 #: (a spinning vCPU slows its sibling when the two share a core).
-SPIN_PAUSES = 12000
+SPIN_PAUSES = 20000
 #: A worker that starts its job more than LATE_START (s) after it was posted was not on a
 #: CPU: the host's CPUs are taken by other work (healthy hand-overs here: median 35 us,
 #: 99 % below 80 us, 0.07 % over 1 ms; with one busy process beside the run, 22-40 % took
@@ -73,7 +73,7 @@ LATE_BACKOFF_MAX = 64000
 #: two-phase ring, ~0.8 ms a call, gained in every run (mean 1671-2211 against
 #: 2368-2429 us). Lighter calls stay on one thread; a Jacobian's, 2-3 ms, go.
 PARALLEL_MIN_WORK = 5e-4
-PROBE_EVERY = 64
+PROBE_EVERY = 16
 
 _pool = []                  # the process's workers, shared by all runners
 _pool_lock = threading.Lock()
@@ -131,6 +131,7 @@ class _Worker:
         self._cv = threading.Condition()
         spin(self.flags, 0, 0, 1)       # compiled (or loaded) here, not inside a step
         self.posted = self.started = 0.0
+        self.woken = False
         self._thread = threading.Thread(target=self._loop, name="exudyn_hydro-hooks",
                                         daemon=True)
         self._thread.start()
@@ -163,7 +164,9 @@ class _Worker:
         self._error = None
         self._job = fn
         self.flags[0] += 1
-        if self._asleep:
+        #: the worker slept and had to be woken (a slow start, but not a busy host's)
+        self.woken = self._asleep
+        if self.woken:
             with self._cv:
                 self._cv.notify()
 
@@ -279,7 +282,7 @@ class HookRunner:
     def note_serial(self, hooks, seconds):
         """The time (s) of a call of ``hooks`` made on the calling thread."""
         e = self._entry(hooks)
-        e[1] = seconds if e[1] == 0.0 else 0.7 * e[1] + 0.3 * seconds
+        e[1] = seconds if e[1] == 0.0 else 0.5 * (e[1] + seconds)
 
     def run(self, hooks, safe, *args):
         """[hook(*args) for hook in hooks]; ``safe[k]``: hook k may run on a worker."""
@@ -350,7 +353,9 @@ class HookRunner:
         if errors:
             raise errors[0]
         self.threaded_calls += 1
-        late = any(w.started - w.posted > LATE_START for w in workers)
+        # a worker woken from its sleep starts late anyway (the kernel wakes its vCPU):
+        # only one that was waiting awake and still started late was kept off a CPU
+        late = any(w.started - w.posted > LATE_START and not w.woken for w in workers)
         self._late.append(1 if late else 0)
         if late and sum(self._late) >= LATE_LIMIT:
             self._serial_left = self._backoff
