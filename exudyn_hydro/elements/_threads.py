@@ -21,7 +21,9 @@ concurrently against 1228 us one after the other. The threads take the hooks one
 from a common queue, costliest first (by their smoothed times), so that a thread the host
 slows down solves fewer of them. A worker that finds no job for ``SPIN_PAUSES`` passes
 (~0.5 ms) sleeps on a condition variable, so that threads do not spin between runs; the
-next call wakes it the slow way.
+next call wakes it the slow way. Two guards keep a host that cannot give the run two
+CPUs from paying for them: light calls stay on one thread (PARALLEL_MIN_WORK), and
+workers that start late send the calls back to one thread for a while (LATE_START).
 """
 from __future__ import annotations
 
@@ -49,29 +51,32 @@ DEFAULT_THREADS = 2
 #: commits), short enough that a worker does not spin long after a lone Jacobian call
 #: (a spinning vCPU slows its sibling when the two share a core).
 SPIN_PAUSES = 20000
-#: A worker that starts its job more than LATE_START (s) after it was posted was not on a
-#: CPU: the host's CPUs are taken by other work (healthy hand-overs here: median 35 us,
-#: 99 % below 80 us, 0.07 % over 1 ms; with one busy process beside the run, 22-40 % took
-#: over 1 ms, and the ring's step rose from 2.4 ms on one thread to 4.2-4.8 ms on two).
-#: (At 0.5 ms and two late calls the runner also fell back in spells when the host only
-#: ran slowly, where two threads still gained: ring 2193-2269 against 2387-2429 us.) When LATE_LIMIT
-#: of the last LATE_WINDOW threaded calls had a late start, the runner solves its hooks
-#: on the calling thread for the next ``backoff`` calls (LATE_BACKOFF, doubled each time
-#: it happens again, up to LATE_BACKOFF_MAX), then tries the workers again.
+#: A worker that was waiting awake and starts its job more than LATE_START (s) after it
+#: was posted was kept off its CPU: other work has the host's CPUs (healthy hand-overs
+#: here: median 35 us, 99 % below 80 us, 0.07 % over 1 ms; with one busy process beside
+#: the run 22-40 % took over 1 ms, and the ring's step rose from 2.4 ms on one thread to
+#: 4.2-4.8 ms on two). When LATE_LIMIT of the last LATE_WINDOW shared calls had such a
+#: start, the runner solves its hooks on the calling thread for the next LATE_BACKOFF
+#: calls (doubled each time it happens again, up to LATE_BACKOFF_MAX; reset after a
+#: window without one), then shares them again. (At 0.5 ms and two calls it also fell
+#: back in spells of a merely slow host, where two threads still gained: ring 2193-2269
+#: against 2387-2429 us.)
 LATE_START = 1e-3
 LATE_WINDOW = 32
 LATE_LIMIT = 3
 LATE_BACKOFF = 2000
 LATE_BACKOFF_MAX = 64000
-#: Smallest smoothed time (s) of a call's hooks on one thread for which the call goes to
-#: the workers. Only calls made on one thread measure it (a shared call's hooks take
-#: longer when the vCPUs slow each other down, and would keep a light list shared): a
-#: shared list is called on one thread every PROBE_EVERY calls to renew it. On this project's 2-vCPU hosts two threads sometimes run at half speed
-#: each for minutes (the vCPUs then share a core: interleaved runs of
-#: scripts/bench_bearings.py, half-Sommerfeld ring 1128-1182 against 892-894 us a step
-#: on one thread, ~0.3 ms of film work a call; in the other runs 752-816 us), while the
-#: two-phase ring, ~0.8 ms a call, gained in every run (mean 1671-2211 against
-#: 2368-2429 us). Lighter calls stay on one thread; a Jacobian's, 2-3 ms, go.
+#: Smallest time (s) of a call's hooks on one thread for which the call is shared. On
+#: this project's 2-vCPU hosts two threads sometimes run at about half speed each for
+#: minutes (interleaved runs of scripts/bench_bearings.py: the half-Sommerfeld ring,
+#: ~0.3 ms of film work a call, 1128-1182 against 892-894 us a step on one thread, in
+#: other runs 752-816 us), while the two-phase ring, ~0.8 ms a call, gained in every run
+#: (mean 1671-2211 against 2368-2429 us). Lighter calls stay on one thread; a Jacobian's,
+#: 2-3 ms, are shared. The time is taken from calls made on one thread only (a shared
+#: call's hooks take longer when the vCPUs slow each other down, which kept a light list
+#: shared): every PROBE_EVERY-th call of a shared list is made on one thread to renew
+#: it, and the times are averaged with weight 1/2 each, so that a heavy start (the first
+#: steps after a release) is forgotten in a few renewals.
 PARALLEL_MIN_WORK = 5e-4
 PROBE_EVERY = 16
 
