@@ -39,7 +39,10 @@ def _cpu_relax(typingctx):
 
 @intrinsic
 def _volatile_load(typingctx, arr, idx):
-    """arr[idx] of a 1-d int64 array, read from memory every time (volatile)."""
+    """arr[idx] of a 1-d contiguous int64 array, read from memory every time (volatile)."""
+    if not (isinstance(arr, types.Array) and arr.dtype == types.int64 and arr.ndim == 1
+            and arr.layout == "C" and isinstance(idx, types.Integer)):
+        return None     # a typing error for anything else: the load below assumes it
     sig = types.int64(arr, idx)
 
     def codegen(context, builder, signature, args):
