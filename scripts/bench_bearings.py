@@ -150,7 +150,7 @@ def run_case(build, grid, steps, step_size, warmup, newton=None, film_tol=None, 
                 "film_cpu": sum(b.film_cpu for b in bs),
                 "force": model.force_calls, "jac": model.jacobian_calls,
                 "clock": time.perf_counter(), "cpu": time.process_time(),
-                "serial": model.hooks.serial_calls, "threaded": model.hooks.threaded_calls}
+                "serial": model.hooks.fallback_calls, "threaded": model.hooks.threaded_calls}
 
     def post(mbs_, t):
         stamps.append(time.perf_counter())

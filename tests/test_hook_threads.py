@@ -7,6 +7,10 @@ thread the rotor calls the elements' ``add_into`` (forces added in place), on tw
 ``force`` (dofs, f): the comparison covers that the two paths agree. Also: a
 user hook that is not thread-safe still runs on the calling thread in registration order,
 an exception in a worker reaches the caller, and a bad thread count is a ValueError.
+The hand-over (elements._threads): two hooks run at the same time, a sleeping worker is
+woken, the default follows the environment and the usable CPUs, a forked child starts its
+own workers, light calls stay on the caller, and the wait loop (_spin) sees other
+threads' writes.
 """
 import math
 import threading

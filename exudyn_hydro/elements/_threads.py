@@ -242,10 +242,10 @@ class HookRunner:
         self._late = collections.deque(maxlen=LATE_WINDOW)   # 1: a call with a late start
         self._serial_left = 0       # calls left on the calling thread (see LATE_START)
         self._backoff = LATE_BACKOFF
-        #: threaded calls, and calls solved on the calling thread because workers started
+        #: shared calls, and calls solved on the calling thread because workers started
         #: late (LATE_START), since the runner was made
         self.threaded_calls = 0
-        self.serial_calls = 0
+        self.fallback_calls = 0
         #: True while a call's hooks run on several threads
         self.sharing = False
 
@@ -268,12 +268,12 @@ class HookRunner:
 
     def wants_threads(self, hooks):
         """True if the next call of ``hooks`` goes to the workers (else: call them on this
-        thread and report the time with ``note_serial``)."""
+        thread through ``serial``, which times the call)."""
         if self._threads < 2:
             return False
         if self._serial_left > 0:
             self._serial_left -= 1
-            self.serial_calls += 1
+            self.fallback_calls += 1
             return False
         e = self._entry(hooks)
         if e[1] < self.min_work:
@@ -284,19 +284,22 @@ class HookRunner:
         e[2] += 1
         return True
 
-    def note_serial(self, hooks, seconds):
-        """The time (s) of a call of ``hooks`` made on the calling thread."""
+    def serial(self, hooks, fn, *args):
+        """fn(*args), the call of ``hooks`` on this thread: timed for ``wants_threads``
+        when the runner has workers to choose (the one-thread time of the list)."""
+        if self._threads < 2:
+            return fn(*args)
+        t0 = time.perf_counter()
+        out = fn(*args)
+        seconds = time.perf_counter() - t0
         e = self._entry(hooks)
         e[1] = seconds if e[1] == 0.0 else 0.5 * (e[1] + seconds)
+        return out
 
     def run(self, hooks, safe, *args):
         """[hook(*args) for hook in hooks]; ``safe[k]``: hook k may run on a worker."""
         if not self.wants_threads(hooks):
-            t0 = time.perf_counter()
-            out = [hook(*args) for hook in hooks]
-            if self._threads > 1:
-                self.note_serial(hooks, time.perf_counter() - t0)
-            return out
+            return self.serial(hooks, lambda: [hook(*args) for hook in hooks])
         return self.run_threaded(hooks, safe, *args)
 
     def run_threaded(self, hooks, safe, *args):

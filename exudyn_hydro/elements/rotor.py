@@ -24,7 +24,6 @@ Units SI throughout; forces and moments act on the rotor.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import exudyn as exu
@@ -206,13 +205,9 @@ class RotorModel:
         if self._forces:
             q = np.asarray(q); q_t = np.asarray(q_t)
             hooks = self.hooks
-            if hooks.threads == 1:
-                self._serial_forces(t, q, q_t, om, f)
-            elif not hooks.wants_threads(self._force_hooks):
-                # a light call (or late workers): on this thread, timed for the runner
-                t0 = time.perf_counter()
-                self._serial_forces(t, q, q_t, om, f)
-                hooks.note_serial(self._force_hooks, time.perf_counter() - t0)
+            if not hooks.wants_threads(self._force_hooks):
+                # one thread, a light call or late workers: the elements' add_into path
+                hooks.serial(self._force_hooks, self._serial_forces, t, q, q_t, om, f)
             else:
                 for dofs, fh in hooks.run_threaded(self._force_hooks, self._safe, t, q,
                                                    q_t):

@@ -208,8 +208,8 @@ class JournalFilm(FilmHistory):
         self.theta = (np.arange(n1) + 0.5) * 2 * math.pi / n1   #: cell-centre angles (rad)
         self.z = -0.5 * L + (np.arange(n2) + 0.5) * L / n2      #: cell-centre axial positions (m)
         self._geo = geometry.vector(self.h_floor)
-        # the lobed bore's profile at the grid's angles, for the bore angle in [4, 0]
-        # (NaN: none yet; journal_gap.bore_profile)
+        # the lobed bore's profile at the grid's angles; prof[4, 0] holds the bore angle
+        # it was formed for (NaN: none yet; journal_gap.bore_profile)
         self._prof = np.full((5, n1), np.nan)
         T0 = lubricant.T0 if temperature is None else float(temperature)
         self._T = np.full((n1, n2), T0)
